@@ -1,0 +1,23 @@
+"""A declarative dataflow block framework: typed blocks wired by YAML graphs, fused and stepped.
+
+Data flows one way: YAML -> resolved spec (loader) -> validated graph (graph, networkx) ->
+plan -> fused step function (compile) or reference interpreter (interpret) -> Simulator.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .block import Block, BoundaryBlock, Port, register, registry
+from .errors import GraphError, Problem
+from .graph import Graph, build
+from .loader import resolve
+from .scheduler import RunResult, Simulator
+
+__all__ = ["Block", "BoundaryBlock", "Graph", "GraphError", "Port", "Problem", "RunResult",
+           "Simulator", "build", "load", "register", "registry", "resolve"]
+
+
+def load(path: str | Path, sets: list[str] | None = None) -> Graph:
+    """Resolve, validate and build a graph file; raises GraphError listing every problem."""
+    return build(resolve(path, sets))

@@ -1,0 +1,324 @@
+"""Resolved spec -> validated block graph (networkx), with every problem located.
+
+Checks, all reported together: unknown block type, port, lane set or lane map; parameters
+unknown or out of bounds (pydantic's message, located); dtype, lane or unit mismatch on an
+edge; inputs unconnected or driven twice; delays negative or not a whole number of steps;
+algebraic loops through feedthrough ports, printed as the chain of ports.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import networkx as nx
+from pydantic import BaseModel, ValidationError
+
+from .block import Block, Port, registry
+from .errors import GraphError, Problem, suggest
+from .loader import Resolved, Where
+from .spec import parse_duration
+
+DELAY_TOLERANCE = 1e-6  # fraction of a step
+
+
+@dataclass
+class NodeInst:
+    id: str
+    cls: type[Block]
+    labels: list[str]            # lane labels
+    params: list[BaseModel]      # one validated params model per lane
+    where: Where
+
+    @property
+    def lanes(self) -> int:
+        return len(self.labels)
+
+    def port_lanes(self, port: Port) -> int:
+        return port.lanes or self.lanes
+
+
+@dataclass
+class EdgeInst:
+    src: str
+    src_port: str
+    dst: str
+    dst_port: str
+    weight: float
+    delay_steps: int
+    init: float
+    lane_src: list[int]          # for each destination lane, the source lane it reads
+    where: Where
+    name: str | None = None
+
+    @property
+    def label(self) -> str:
+        return f"{self.src}.{self.src_port} -> {self.dst}.{self.dst_port}"
+
+
+@dataclass
+class Graph:
+    dt: float
+    nodes: dict[str, NodeInst]
+    edges: list[EdgeInst]
+    order: list[str]             # output phase order (topological on feedthrough edges)
+    resolved: Resolved
+    digraph: nx.DiGraph = field(repr=False, default_factory=nx.DiGraph)
+
+    def edges_into(self, node: str, port: str) -> list[EdgeInst]:
+        return [e for e in self.edges if e.dst == node and e.dst_port == port]
+
+
+class _Collector:
+    def __init__(self) -> None:
+        self.problems: list[Problem] = []
+
+    def add(self, where: Where, message: str) -> None:
+        self.problems.append(Problem(where[0], where[1], message))
+
+
+def _constant(value: Any, constants: dict, where: Where, what: str, out: _Collector) -> Any:
+    if isinstance(value, str) and value.startswith("$"):
+        name = value[1:]
+        if name not in constants:
+            out.add(where, f"{what}: unknown constant '{name}'{suggest(name, constants)}")
+            return None
+        return constants[name]
+    return value
+
+
+def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups: dict,
+                 constants: dict, where: Where, out: _Collector) -> list[Any] | None:
+    """A parameter's value for each lane: scalar, per-lane list, or label/group mapping."""
+    what = f"node '{node_id}' param '{pname}'"
+    if isinstance(value, list):
+        if len(value) != len(labels):
+            out.add(where, f"{what}: {len(value)} values for {len(labels)} lanes {labels}")
+            return None
+        return [_constant(v, constants, where, what, out) for v in value]
+    if isinstance(value, dict):
+        per_lane: list[Any] = [None] * len(labels)
+        for key, v in value.items():
+            members = groups.get(key, [key])
+            for m in members:
+                if m not in labels:
+                    out.add(where, f"{what}: '{key}' is not a lane or group of {labels}"
+                                   f"{suggest(key, [*labels, *groups])}")
+                    return None
+                per_lane[labels.index(m)] = _constant(v, constants, where, what, out)
+        missing = [labels[i] for i, v in enumerate(per_lane) if v is None]
+        if missing:
+            out.add(where, f"{what}: no value for lanes {missing}")
+            return None
+        return per_lane
+    return [_constant(value, constants, where, what, out)] * len(labels)
+
+
+def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | None:
+    g = res.spec
+    where = res.node_where.get(nid, (res.file, None))
+    types = registry()
+    cls = types.get(spec.type)
+    if cls is None:
+        out.add(where, f"node '{nid}': unknown block type '{spec.type}'"
+                       f"{suggest(spec.type, types)}; see `blocks list`")
+        return None
+    if isinstance(spec.lanes, int):
+        if spec.lanes < 1:
+            out.add(where, f"node '{nid}': lanes must be at least 1")
+            return None
+        labels = [str(i) for i in range(spec.lanes)] if spec.lanes > 1 else ["0"]
+    elif spec.lanes in g.lanes:
+        labels = list(g.lanes[spec.lanes])
+    else:
+        out.add(where, f"node '{nid}': unknown lane set '{spec.lanes}'"
+                       f"{suggest(spec.lanes, g.lanes)}")
+        return None
+    fields = cls.Params.model_fields
+    per_param: dict[str, list[Any]] = {}
+    for pname, value in spec.params.items():
+        pwhere = res.param_where.get((nid, pname), where)
+        if pname not in fields:
+            out.add(pwhere, f"node '{nid}' ({spec.type}): unknown param '{pname}'"
+                            f"{suggest(pname, fields)}; it takes {sorted(fields) or 'none'}")
+            continue
+        lanes = _lane_values(nid, pname, value, labels, g.groups, g.constants, pwhere, out)
+        if lanes is not None:
+            per_param[pname] = lanes
+    params = []
+    for lane, label in enumerate(labels):
+        values = {k: v[lane] for k, v in per_param.items()}
+        try:
+            params.append(cls.Params(**values))
+        except ValidationError as exc:
+            for err in exc.errors():
+                pname = str(err["loc"][0]) if err["loc"] else "?"
+                pwhere = res.param_where.get((nid, pname), where)
+                lane_txt = f" lane {label}" if len(labels) > 1 else ""
+                out.add(pwhere, f"node '{nid}' param '{pname}'{lane_txt}: {err['msg']} "
+                                f"(got {err.get('input')!r})")
+            return None
+    return NodeInst(nid, cls, labels, params, where)
+
+
+def _split_ref(ref: str, where: Where, role: str, out: _Collector) -> tuple[str, str] | None:
+    node, dot, port = ref.partition(".")
+    if not dot or not node or not port:
+        out.add(where, f"edge {role} '{ref}': expected node.port")
+        return None
+    return node, port
+
+
+def _lookup_port(ref: str, nodes: dict[str, NodeInst], all_ids, where: Where, role: str,
+                 out: _Collector) -> tuple[NodeInst, str, Port] | None:
+    parts = _split_ref(ref, where, role, out)
+    if parts is None:
+        return None
+    nid, pname = parts
+    if nid not in nodes:
+        if nid not in all_ids:  # a node that failed to build was already reported
+            out.add(where, f"edge {role} '{ref}': unknown node '{nid}'{suggest(nid, all_ids)}")
+        return None
+    node = nodes[nid]
+    ports = node.cls.outputs if role == "from" else node.cls.inputs
+    if pname not in ports:
+        kind = "output" if role == "from" else "input"
+        other = node.cls.inputs if role == "from" else node.cls.outputs
+        hint = (f" ('{pname}' is an {'input' if role == 'from' else 'output'})"
+                if pname in other else suggest(pname, ports))
+        out.add(where, f"edge {role} '{ref}': node '{nid}' ({node.cls.type_name}) has no "
+                       f"{kind} port '{pname}'{hint}; {kind}s: {sorted(ports) or 'none'}")
+        return None
+    return node, pname, ports[pname]
+
+
+def _lane_map(edge, src: NodeInst, sport: Port, dst: NodeInst, dport: Port,
+              maps: dict, where: Where, out: _Collector) -> list[int] | None:
+    n_src, n_dst = src.port_lanes(sport), dst.port_lanes(dport)
+    text = f"edge {edge.from_} -> {edge.to}"
+    if edge.map is None:
+        if n_src == n_dst:
+            return list(range(n_dst))
+        if n_src == 1:
+            return [0] * n_dst  # broadcast
+        out.add(where, f"{text}: lanes differ ({n_src} -> {n_dst}); give a 'map:' or "
+                       "wire a single lane")
+        return None
+    if edge.map not in maps:
+        out.add(where, f"{text}: unknown lane map '{edge.map}'{suggest(edge.map, maps)}")
+        return None
+    mapping = maps[edge.map]
+    src_labels = src.labels if sport.lanes is None else [str(i) for i in range(n_src)]
+    dst_labels = dst.labels if dport.lanes is None else [str(i) for i in range(n_dst)]
+    lanes = []
+    for label in dst_labels:
+        if label not in mapping or mapping[label] not in src_labels:
+            out.add(where, f"{text}: lane map '{edge.map}' does not map lane '{label}' to a "
+                           f"lane of '{src.id}' {src_labels}")
+            return None
+        lanes.append(src_labels.index(mapping[label]))
+    return lanes
+
+
+def _units_match(a: str, b: str) -> bool:
+    return a == b or "*" in (a, b)
+
+
+def build(res: Resolved) -> Graph:
+    """Validate a resolved spec into a runnable Graph; raises GraphError with every problem."""
+    out = _Collector()
+    g = res.spec
+    try:
+        dt = parse_duration(g.dt)
+        if dt <= 0:
+            raise ValueError("dt must be positive")
+    except ValueError as exc:
+        out.add((res.file, None), f"dt: {exc}")
+        dt = 1e-3
+    nodes: dict[str, NodeInst] = {}
+    for nid, spec in g.nodes.items():
+        inst = _build_node(nid, spec, res, out)
+        if inst is not None:
+            nodes[nid] = inst
+    edges: list[EdgeInst] = []
+    for i, edge in enumerate(g.edges):
+        where = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
+        src = _lookup_port(edge.from_, nodes, g.nodes, where, "from", out)
+        dst = _lookup_port(edge.to, nodes, g.nodes, where, "to", out)
+        weight = _constant(edge.weight, g.constants, where, f"edge {edge.from_} -> {edge.to} "
+                                                            "weight", out)
+        if src is None or dst is None or weight is None:
+            continue
+        (snode, sname, sport), (dnode, dname, dport) = src, dst
+        text = f"edge {edge.from_} -> {edge.to}"
+        if sport.private:
+            out.add(where, f"{text}: '{edge.from_}' is for analysis only and cannot drive a "
+                           "controller; record it instead")
+        if sport.dtype != dport.dtype:
+            out.add(where, f"{text}: dtype {sport.dtype} cannot drive {dport.dtype}")
+        if not _units_match(sport.unit, dport.unit):
+            out.add(where, f"{text}: unit mismatch, '{edge.from_}' is in {sport.unit} but "
+                           f"'{edge.to}' expects {dport.unit}")
+        try:
+            delay = parse_duration(edge.delay)
+        except ValueError as exc:
+            out.add(where, f"{text}: delay: {exc}")
+            continue
+        steps = delay / dt
+        if abs(steps - round(steps)) > DELAY_TOLERANCE:
+            out.add(where, f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
+                           f"control steps (dt = {dt * 1e3:g} ms)")
+            continue
+        lane_src = _lane_map(edge, snode, sport, dnode, dport, g.maps, where, out)
+        if lane_src is None:
+            continue
+        try:
+            weight = float(weight)
+        except (TypeError, ValueError):
+            out.add(where, f"{text}: weight must be a number, got {weight!r}")
+            continue
+        edges.append(EdgeInst(snode.id, sname, dnode.id, dname, weight,
+                              int(round(steps)), edge.init, lane_src, where, edge.name))
+    _check_inputs(nodes, edges, out)
+    digraph, order = _order(nodes, edges, res, out)
+    if out.problems:
+        raise GraphError(out.problems)
+    return Graph(dt, nodes, edges, order, res, digraph)
+
+
+def _check_inputs(nodes: dict[str, NodeInst], edges: list[EdgeInst], out: _Collector) -> None:
+    for node in nodes.values():
+        for pname, port in node.cls.inputs.items():
+            into = [e for e in edges if e.dst == node.id and e.dst_port == pname]
+            if not into and not port.summing and port.default is None:
+                out.add(node.where, f"node '{node.id}' input '{pname}' is not connected "
+                                    f"(expects {port.unit})")
+            if len(into) > 1 and not port.summing:
+                lines = ", ".join(f"line {e.where[1]}" for e in into)
+                out.add(into[1].where, f"node '{node.id}' input '{pname}' is driven twice "
+                                       f"({lines}); only synapse ports sum several edges")
+
+
+def _order(nodes: dict[str, NodeInst], edges: list[EdgeInst], res: Resolved,
+           out: _Collector) -> tuple[nx.DiGraph, list[str]]:
+    dg = nx.DiGraph()
+    dg.add_nodes_from(nodes)
+    direct = nx.DiGraph()
+    direct.add_nodes_from(nodes)
+    for e in edges:
+        dg.add_edge(e.src, e.dst)
+        if e.delay_steps == 0 and e.dst_port in nodes[e.dst].cls.feedthrough():
+            direct.add_edge(e.src, e.dst, edge=e)
+    for component in nx.strongly_connected_components(direct):
+        if len(component) == 1 and not direct.has_edge(*(2 * tuple(component))):
+            continue
+        cycle = nx.find_cycle(direct.subgraph(component))
+        chain = " -> ".join(f"{direct.edges[a, b]['edge'].src}.{direct.edges[a, b]['edge'].src_port}"
+                            f" -> {b}.{direct.edges[a, b]['edge'].dst_port}" for a, b in cycle)
+        first = direct.edges[cycle[0]]["edge"]
+        out.add(first.where, f"algebraic loop through feedthrough ports: {chain}; add a "
+                             "'delay:' on one edge or a stateful block")
+    if not nx.is_directed_acyclic_graph(direct):
+        return dg, list(nodes)
+    order = list(nx.lexicographical_topological_sort(direct, key=list(nodes).index))
+    return dg, order

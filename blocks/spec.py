@@ -1,0 +1,92 @@
+"""The graph file format as pydantic models: the single source of its JSON Schema.
+
+A graph file (YAML) holds nodes (id -> type, lanes, params), edges (from/to ``node.port`` with
+an optional weight, delay, lane map and name), graph-level constants, lane sets, lane groups and
+named lane maps, and may ``extends:`` a base file (see ``loader.py`` for the merge rules).
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Scalar = float | int | bool | str
+# A parameter value: a scalar, one value per lane, or a mapping of lane labels / group names.
+ParamValue = Scalar | list[Scalar] | dict[str, Scalar]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class NodeSpec(_Strict):
+    """One block instance."""
+
+    type: str = Field(description="registered block type, see `blocks list`")
+    lanes: str | int = Field(1, description="a lane set name (e.g. legs) or a lane count")
+    params: dict[str, ParamValue] = Field(default_factory=dict,
+                                          description="parameter values; '$name' uses a constant")
+    doc: str = Field("", description="free text shown in diagrams")
+
+
+class EdgeSpec(_Strict):
+    """A wire from one output port to one input port."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+    from_: str = Field(alias="from", description="source, as node.port")
+    to: str = Field(description="destination, as node.port")
+    weight: float | str = Field(1.0, description="multiplies the signal; negative = inhibitory")
+    delay: float | str = Field(0, description="transport delay: '12ms', '0.012s' or seconds")
+    init: float = Field(0.0, description="value the delay line holds before it fills")
+    map: str | None = Field(None, description="lane map name (e.g. contralateral)")
+    name: str | None = Field(None, description="handle for --set NAME.weight=... and removal")
+
+
+class GraphSpec(_Strict):
+    """A whole graph file, after ``extends`` is resolved."""
+
+    extends: str | None = Field(None, description="base graph file, relative to this one")
+    description: str = ""
+    dt: float | str = Field("1ms", description="control step")
+    constants: dict[str, Scalar] = Field(default_factory=dict)
+    lanes: dict[str, list[str]] = Field(default_factory=dict,
+                                        description="lane sets, e.g. legs: [FL, FR, HL, HR]")
+    groups: dict[str, list[str]] = Field(default_factory=dict,
+                                         description="lane groups for params, e.g. fore: [FL, FR]")
+    maps: dict[str, dict[str, str]] = Field(
+        default_factory=dict, description="lane maps: destination lane -> source lane")
+    nodes: dict[str, NodeSpec | None] = Field(default_factory=dict,
+                                              description="id -> node; null removes a base node")
+    edges: list[EdgeSpec] = Field(default_factory=list)
+    remove_edges: list[str] = Field(default_factory=list,
+                                    description="base edges to drop, by name or 'a.x -> b.y'")
+
+
+_DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(ms|s|us)?\s*$")
+_UNIT_SECONDS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, None: 1.0}
+
+
+def parse_duration(value: Any) -> float:
+    """'12ms' -> 0.012; numbers are seconds. Raises ValueError with the accepted forms."""
+    if isinstance(value, bool):
+        raise ValueError(f"expected a duration like '12ms' or 0.012, got {value!r}")
+    if isinstance(value, int | float):
+        return float(value)
+    text = str(value)
+    if text.strip().startswith("-"):
+        raise ValueError(f"a duration cannot be negative, got '{text}'")
+    match = _DURATION.match(text)
+    if not match:
+        raise ValueError(f"expected a duration like '12ms', '0.5s' or 0.012, got '{text}'")
+    return float(match.group(1)) * _UNIT_SECONDS[match.group(2)]
+
+
+def json_schema() -> dict:
+    """The JSON Schema of a graph file, for editors."""
+    schema = GraphSpec.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "blocks graph file"
+    return schema

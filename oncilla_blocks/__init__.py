@@ -1,0 +1,1 @@
+"""The locomotion domain: the Oncilla-like MuJoCo plant, the thesis's neurons, gait analysis."""

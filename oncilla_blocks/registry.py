@@ -1,0 +1,1 @@
+"""Entry point of the ``blocks.types`` group: importing the modules registers their blocks."""
