@@ -117,6 +117,10 @@ class BoundaryBlock(Block):
     def advance(self) -> str:  # pragma: no cover - interface
         raise NotImplementedError
 
+    def extra_traces(self) -> dict[str, np.ndarray]:
+        """Arrays the block logged itself (e.g. a pose log for replays), saved with the run."""
+        return {}
+
     def close(self) -> None:
         """Release resources; called once the run ends."""
 

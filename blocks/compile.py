@@ -13,6 +13,7 @@ import importlib.util
 import math
 import os
 import re
+import sys
 from pathlib import Path
 
 from .kernel import inline
@@ -148,9 +149,13 @@ def compile_step(plan: Plan, use_numba: bool = True):
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(source)
         os.replace(tmp, path)
-    spec = importlib.util.spec_from_file_location(f"blocks_step_{digest}", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    name = f"blocks_step_{digest}"
+    module = sys.modules.get(name)
+    if module is None:
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module  # numba's cache re-imports the module by name
+        spec.loader.exec_module(module)
     if use_numba and numba is not None:
         return numba.njit(cache=True, error_model="numpy")(module.step), source, "numba"
     return module.step, source, "python"

@@ -9,6 +9,7 @@ algebraic loops through feedthrough ports, printed as the chain of ports.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+import typing
 from typing import Any
 
 import networkx as nx
@@ -91,6 +92,7 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
                  constants: dict, where: Where, out: _Collector) -> list[Any] | None:
     """A parameter's value for each lane: scalar, per-lane list, or label/group mapping."""
     what = f"node '{node_id}' param '{pname}'"
+    value = _constant(value, constants, where, what, out)
     if isinstance(value, list):
         if len(value) != len(labels):
             out.add(where, f"{what}: {len(value)} values for {len(labels)} lanes {labels}")
@@ -112,6 +114,10 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
             return None
         return per_lane
     return [_constant(value, constants, where, what, out)] * len(labels)
+
+
+def _takes_list(field_info) -> bool:
+    return typing.get_origin(field_info.annotation) is list
 
 
 def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | None:
@@ -142,7 +148,11 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
             out.add(pwhere, f"node '{nid}' ({spec.type}): unknown param '{pname}'"
                             f"{suggest(pname, fields)}; it takes {sorted(fields) or 'none'}")
             continue
-        lanes = _lane_values(nid, pname, value, labels, g.groups, g.constants, pwhere, out)
+        if _takes_list(fields[pname]):  # a list-valued parameter is one value for every lane
+            value = _constant(value, g.constants, pwhere, f"node '{nid}' param '{pname}'", out)
+            lanes = [value] * len(labels)
+        else:
+            lanes = _lane_values(nid, pname, value, labels, g.groups, g.constants, pwhere, out)
         if lanes is not None:
             per_param[pname] = lanes
     params = []

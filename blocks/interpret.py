@@ -19,11 +19,15 @@ class InterpretedStep:
         self.plan = plan
         self.dt = plan.graph.dt
         self.last: dict[Ref, float] = {}
+        self._terms: dict[Ref, list[Term]] = {}
         self._params = {nid: [{k: _num(v) for k, v in p.model_dump().items()}
                               for p in plan.node(nid).params] for nid in plan.fused}
 
     def _input(self, nid: str, port: str, lane: int, sig, rings) -> float:
-        terms = self.plan.inputs_of(nid, port, lane)
+        key = (nid, port, lane)
+        if key not in self._terms:
+            self._terms[key] = self.plan.inputs_of(nid, port, lane)
+        terms = self._terms[key]
         if not terms:
             default = self.plan.node(nid).cls.inputs[port].default
             return 0.0 if default is None else float(default)

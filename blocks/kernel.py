@@ -45,8 +45,10 @@ def parse_kernel(fn) -> ast.FunctionDef:
 
 
 class _Rename(ast.NodeTransformer):
-    def __init__(self, args: dict[str, ast.expr], local_names: set[str], prefix: str, where):
+    def __init__(self, args: dict[str, ast.expr], local_names: set[str], prefix: str, where,
+                 module_globals: dict):
         self.args, self.local_names, self.prefix, self.where = args, local_names, prefix, where
+        self.module_globals = module_globals
 
     def visit_Name(self, node: ast.Name):
         if node.id in self.args:
@@ -55,9 +57,12 @@ class _Rename(ast.NodeTransformer):
             return copy.deepcopy(self.args[node.id])
         if node.id in self.local_names:
             return ast.copy_location(ast.Name(self.prefix + node.id, node.ctx), node)
+        value = self.module_globals.get(node.id)
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return ast.copy_location(ast.Constant(float(value)), node)  # a module constant
         if node.id not in ALLOWED_GLOBALS:
             raise KernelError(f"{self.where}: uses '{node.id}', which kernels cannot see "
-                              f"(allowed: {sorted(ALLOWED_GLOBALS)})")
+                              f"(allowed: {sorted(ALLOWED_GLOBALS)} and numeric module constants)")
         return node
 
 
@@ -68,7 +73,7 @@ def inline(fn, args: dict[str, str], targets: list[str], prefix: str) -> list[st
     arg_exprs = {name: ast.parse(expr, mode="eval").body for name, expr in args.items()}
     local_names = {n.id for stmt in func.body for n in ast.walk(stmt)
                    if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
-    renamer = _Rename(arg_exprs, local_names, prefix, where)
+    renamer = _Rename(arg_exprs, local_names, prefix, where, fn.__globals__)
     lines = [ast.unparse(renamer.visit(copy.deepcopy(stmt))) for stmt in func.body[:-1]]
     value = renamer.visit(copy.deepcopy(func.body[-1].value))
     if len(targets) > 1:

@@ -95,7 +95,10 @@ class Simulator:
         except (FloatingPointError, ZeroDivisionError, OverflowError, ValueError) as exc:
             status, reason = "error", f"{type(exc).__name__}: {exc}"
         wall = time.perf_counter() - start
-        return RunResult(status, reason, done, dt, self._traces(rec[:done]), wall)
+        traces = self._traces(rec[:done])
+        for nid, block in self.blocks.items():
+            traces.update({f"{nid}.{k}": v for k, v in block.extra_traces().items()})
+        return RunResult(status, reason, done, dt, traces, wall)
 
     def _traces(self, rec: np.ndarray) -> dict[str, np.ndarray]:
         out = {}

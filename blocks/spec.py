@@ -39,7 +39,7 @@ class EdgeSpec(_Strict):
     from_: str = Field(alias="from", description="source, as node.port")
     to: str = Field(description="destination, as node.port")
     weight: float | str = Field(1.0, description="multiplies the signal; negative = inhibitory")
-    delay: float | str = Field(0, description="transport delay: '12ms', '0.012s' or seconds")
+    delay: float | str = Field(0.0, description="transport delay: '12ms', '0.012s' or seconds")
     init: float = Field(0.0, description="value the delay line holds before it fills")
     map: str | None = Field(None, description="lane map name (e.g. contralateral)")
     name: str | None = Field(None, description="handle for --set NAME.weight=... and removal")
@@ -51,7 +51,8 @@ class GraphSpec(_Strict):
     extends: str | None = Field(None, description="base graph file, relative to this one")
     description: str = ""
     dt: float | str = Field("1ms", description="control step")
-    constants: dict[str, Scalar] = Field(default_factory=dict)
+    constants: dict[str, ParamValue] = Field(
+        default_factory=dict, description="named values; a param or weight '$name' uses one")
     lanes: dict[str, list[str]] = Field(default_factory=dict,
                                         description="lane sets, e.g. legs: [FL, FR, HL, HR]")
     groups: dict[str, list[str]] = Field(default_factory=dict,

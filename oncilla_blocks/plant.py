@@ -21,8 +21,8 @@ from .terrain import TerrainParams, build_spec
 LEGS = ("FL", "FR", "HL", "HR")
 DEG = 180.0 / math.pi
 
-FORCE = Port(unit="N", range=(0.0, 40.0), lanes=4, doc="contact normal force per leg")
-ANGLE = Port(unit="deg", range=(-60.0, 60.0), lanes=4)
+# Nominal ranges are the operating ranges of a walk; "5 % noise" is 5 % of these widths:
+# 2 N on forces, 3 deg on the hip, 1.5 deg on the knee, 2 deg on pitch and roll.
 
 
 class PlantParams(TerrainParams):
@@ -35,6 +35,8 @@ class PlantParams(TerrainParams):
     min_height: float = Field(0.09, ge=0.0, description="fall: trunk centre below this [m]")
     max_tilt_deg: float = Field(40.0, gt=0.0, description="fall: |roll| or |pitch| past this")
     trunk_mass: float = Field(3.7, gt=0.5, le=20.0, description="trunk mass [kg]")
+    replay_hz: float = Field(30.0, ge=0.0, le=1000.0,
+                             description="rate of the pose log used for replay videos")
 
 
 def build_model(p: PlantParams) -> mujoco.MjModel:
@@ -56,20 +58,21 @@ class OncillaPlant(BoundaryBlock):
     kind = "plant"
     Params = PlantParams
     outputs = {
-        "foot_force": FORCE,
+        "foot_force": Port(unit="N", range=(0.0, 40.0), lanes=4, doc="foot pad touch (GRF)"),
         "dorsum_force": Port(unit="N", range=(0.0, 40.0), lanes=4, doc="dorsum paw touch"),
-        "hip": Port(unit="deg", range=(-60.0, 60.0), lanes=4, doc="leg-axis angle, + forward"),
-        "knee": Port(unit="deg", range=(60.0, 150.0), lanes=4, doc="knee flexion, + shorter"),
-        "pitch": Port(unit="deg", range=(-45.0, 45.0), lanes=1, doc="body pitch, + nose up"),
-        "roll": Port(unit="deg", range=(-45.0, 45.0), lanes=1, doc="body roll, + left up"),
+        "hip": Port(unit="deg", range=(-30.0, 30.0), lanes=4, doc="leg-axis angle, + forward"),
+        "knee": Port(unit="deg", range=(60.0, 90.0), lanes=4, doc="knee flexion, + shorter"),
+        "pitch": Port(unit="deg", range=(-20.0, 20.0), lanes=1, doc="body pitch, + nose up"),
+        "roll": Port(unit="deg", range=(-20.0, 20.0), lanes=1, doc="body roll, + left up"),
         "acc": Port(unit="m/s^2", range=(-30.0, 30.0), lanes=3, doc="accelerometer"),
         "gyro": Port(unit="deg/s", range=(-500.0, 500.0), lanes=3, doc="gyroscope"),
+        "yaw": Port(unit="deg", range=(-180.0, 180.0), lanes=1, private=True),
         "trunk_pos": Port(unit="m", range=(-10.0, 10.0), lanes=3, private=True),
         "trunk_vel": Port(unit="m/s", range=(-2.0, 2.0), lanes=3, private=True),
     }
     inputs = {
-        "hip_cmd": Port(unit="deg", range=(-60.0, 60.0), lanes=4, doc="leg-axis target"),
-        "knee_cmd": Port(unit="deg", range=(55.0, 150.0), lanes=4, doc="knee flexion target"),
+        "hip_cmd": Port(unit="deg", range=(-30.0, 30.0), lanes=4, doc="leg-axis target"),
+        "knee_cmd": Port(unit="deg", range=(60.0, 90.0), lanes=4, doc="knee flexion target"),
     }
 
     def __init__(self, params: PlantParams, lanes: int, dt: float):
@@ -89,11 +92,11 @@ class OncillaPlant(BoundaryBlock):
             for leg in LEGS:
                 select += adr(prefix + leg)
                 scale.append(s)
-        self._head = len(select)                       # pitch and roll are written by hand
+        self._head = len(select)                  # pitch, roll and yaw are written by hand
         tail = adr("acc", 3) + adr("gyro", 3) + adr("trunk_pos", 3) + adr("trunk_vel", 3)
         self._select = np.array(select + tail)
         self._scale = np.array(scale + [1.0] * 3 + [DEG] * 3 + [1.0] * 6)
-        self._rest = np.r_[0:self._head, self._head + 2:len(self.out_buffer)]
+        self._rest = np.r_[0:self._head, self._head + 3:len(self.out_buffer)]
         self._trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
         self._touch = adr("trunk_touch")[0]
         act = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i): i for i in range(m.nu)}
@@ -123,6 +126,10 @@ class OncillaPlant(BoundaryBlock):
         self.set_pose(p.hip0, p.knee0, p.start_height)
         self.stop_reason = ""
         self.status_time = None
+        self._log_every = max(1, round(1.0 / (self.params.replay_hz * self.dt))) \
+            if self.params.replay_hz else 0
+        self._steps = 0
+        self._qpos_log = [self.data.qpos.copy()]
         self.read()
 
     def read(self) -> None:
@@ -132,13 +139,25 @@ class OncillaPlant(BoundaryBlock):
         R = d.xmat[self._trunk]
         out[self._head] = math.asin(max(-1.0, min(1.0, R[6]))) * DEG          # nose up +
         out[self._head + 1] = math.atan2(R[7], R[8]) * DEG                     # left up +
+        out[self._head + 2] = math.atan2(R[3], R[0]) * DEG                     # to the left +
 
     def advance(self) -> str:
         m, d = self.model, self.data
         d.ctrl[self._ctrl_idx] = np.radians(self.in_buffer)
         for _ in range(self.params.substeps):
             mujoco.mj_step(m, d)
+        self._steps += 1
+        if self._log_every and self._steps % self._log_every == 0:
+            self._qpos_log.append(d.qpos.copy())
         return self._check()
+
+    def extra_traces(self) -> dict[str, np.ndarray]:
+        """The pose log for replay: qpos at ``replay_hz``, from t = 0."""
+        if not self._log_every:
+            return {}
+        qpos = np.array(self._qpos_log)
+        return {"replay_qpos": qpos,
+                "replay_t": np.arange(len(qpos)) * self._log_every * self.dt}
 
     def _check(self) -> str:
         d, p = self.data, self.params

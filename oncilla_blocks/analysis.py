@@ -1,0 +1,252 @@
+"""Gait analysis (thesis chapter 6 and section 7.1.1): pure functions on recorded arrays.
+
+Legs are columns in the order FL, FR, HL, HR. Times in s, forces in N, accelerations in
+m/s^2, angular rates in deg/s (the gyroscope port's unit).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy import ndimage
+
+LEGS = ("FL", "FR", "HL", "HR")
+
+
+class AnalysisError(ValueError):
+    """Inputs that cannot be analysed (empty traces, no complete cycle, bad settings)."""
+
+
+@dataclass
+class Settings:
+    """Analysis settings; every default is written to metrics.json beside the results."""
+
+    contact_on_N: float = 1.0       # foot force that starts a contact (F_threshold, Table 7.1)
+    contact_off_N: float = 0.5      # foot force below which a contact ends (hysteresis)
+    min_stance_s: float = 0.030     # shorter contacts are blips, not stances
+    min_gap_s: float = 0.030        # shorter lifts are bounces, not swings
+    window_start_s: float = 5.0     # skip the start-up transient ...
+    window_end_s: float | None = None  # ... to the end of the run
+    v_max_mps: float = 0.15         # V_max of eq. 6.1 (the thesis leaves it unstated)
+    w_disp: float = 0.22            # reward weights: a least-squares fit of Tables 7.9-7.12
+    w_stab: float = 0.36
+    w_harm: float = 0.42
+    cycle_leg: str = "FL"           # the leg whose touchdowns segment cycles for stab/harm
+
+    def check(self) -> None:
+        total = self.w_disp + self.w_stab + self.w_harm
+        if abs(total - 1.0) > 1e-9:
+            raise AnalysisError(f"reward weights must sum to 1, they sum to {total:g} "
+                                f"(w_disp {self.w_disp}, w_stab {self.w_stab}, "
+                                f"w_harm {self.w_harm})")
+        if self.contact_off_N > self.contact_on_N:
+            raise AnalysisError("contact_off_N must not exceed contact_on_N")
+        if self.cycle_leg not in LEGS:
+            raise AnalysisError(f"cycle_leg must be one of {LEGS}")
+        if self.v_max_mps <= 0:
+            raise AnalysisError("v_max_mps must be positive")
+
+
+def contact_from_force(force: np.ndarray, dt: float, s: Settings) -> np.ndarray:
+    """Boolean contact per sample and leg: hysteresis, then short gaps and blips removed."""
+    force = np.asarray(force, dtype=float)
+    if force.ndim == 1:
+        force = force[:, None]
+    contact = np.zeros(force.shape, dtype=bool)
+    for leg in range(force.shape[1]):
+        f = force[:, leg]
+        on, off = f > s.contact_on_N, f < s.contact_off_N
+        state = np.zeros(len(f), dtype=bool)
+        # hysteresis: the last decisive sample (on or off) holds in between
+        decisive = np.where(on | off)[0]
+        if len(decisive):
+            idx = np.searchsorted(decisive, np.arange(len(f)), side="right") - 1
+            valid = idx >= 0
+            state[valid] = on[decisive[idx[valid]]]
+        gap = max(1, int(round(s.min_gap_s / dt)))
+        blip = max(1, int(round(s.min_stance_s / dt)))
+        state = ndimage.binary_closing(state, np.ones(gap), border_value=0) | state
+        state = ndimage.binary_opening(state, np.ones(blip))
+        contact[:, leg] = state
+    return contact
+
+
+def edges(contact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of touchdowns (0 -> 1) and liftoffs (1 -> 0) of one leg."""
+    c = np.asarray(contact, dtype=np.int8)
+    d = np.diff(c)
+    return np.where(d == 1)[0] + 1, np.where(d == -1)[0] + 1
+
+
+@dataclass
+class LegStats:
+    T_st_mean_s: float
+    T_st_sd_s: float
+    T_st_mad_s: float
+    T_sw_mean_s: float
+    T_sw_sd_s: float
+    T_sw_mad_s: float
+    duty_factor: float
+    stride_s: float
+    n_cycles: int
+
+
+def _robust_sd(x: np.ndarray) -> float:
+    return float(1.4826 * np.median(np.abs(x - np.median(x)))) if len(x) else float("nan")
+
+
+def leg_stats(contact: np.ndarray, dt: float) -> LegStats:
+    """Stance/swing times over complete cycles (touchdown to next touchdown)."""
+    td, lo = edges(contact)
+    if len(td) < 2:
+        raise AnalysisError(f"no complete step cycle ({len(td)} touchdowns in the window)")
+    stances, swings = [], []
+    for a, b in zip(td[:-1], td[1:], strict=True):
+        lifts = lo[(lo > a) & (lo < b)]
+        if len(lifts) != 1:
+            continue  # a filtered blip left two edges: not a clean cycle
+        stances.append((lifts[0] - a) * dt)
+        swings.append((b - lifts[0]) * dt)
+    if not stances:
+        raise AnalysisError("no complete step cycle with one stance and one swing")
+    st, sw = np.array(stances), np.array(swings)
+    stride = st + sw
+    return LegStats(float(st.mean()), float(st.std()), _robust_sd(st), float(sw.mean()),
+                    float(sw.std()), _robust_sd(sw), float(st.mean() / stride.mean()),
+                    float(stride.mean()), len(st))
+
+
+def phase_lags(contact: np.ndarray) -> dict[str, float]:
+    """Touchdown lag of FR, HL, HR after FL, in cycles of FL's stride (circular mean)."""
+    td_ref, _ = edges(contact[:, 0])
+    if len(td_ref) < 2:
+        raise AnalysisError("no complete FL step cycle to measure phase lags")
+    out = {}
+    for j, leg in enumerate(LEGS[1:], start=1):
+        td, _ = edges(contact[:, j])
+        angles = []
+        for a, b in zip(td_ref[:-1], td_ref[1:], strict=True):
+            after = td[(td >= a) & (td < b)]
+            if len(after):
+                angles.append(2 * math.pi * (after[0] - a) / (b - a))
+        if not angles:
+            raise AnalysisError(f"leg {leg} never touched down during an FL cycle")
+        mean = math.atan2(np.mean(np.sin(angles)), np.mean(np.cos(angles)))
+        out[f"FL-{leg}"] = (mean / (2 * math.pi)) % 1.0
+    return out
+
+
+def _near(x: float, target: float, tol: float) -> bool:
+    d = abs((x - target + 0.5) % 1.0 - 0.5)
+    return d <= tol
+
+
+def gait_label(lags: dict[str, float], duty: float, tol: float = 0.1) -> str:
+    """Hildebrand's symmetrical gaits from phase lags and duty factor.
+
+    Diagonality D = lag of the fore footfall after the ipsilateral hind one (cycles):
+    ~0.5 trot, ~0 pace, 0-0.5 lateral-sequence walk, 0.5-1 diagonal-sequence walk;
+    fore legs in phase is a bound. 'walking' prefixes a trot with duty factor above 0.5.
+    """
+    fr, hl, hr = lags["FL-FR"], lags["FL-HL"], lags["FL-HR"]
+    if _near(fr, 0.0, tol) and _near(hl, 0.5, tol):
+        return "bound"
+    if not _near(fr, 0.5, tol):
+        return "irregular"
+    diag = (0.0 - hl) % 1.0
+    if _near(hr, 0.0, tol) and _near(diag, 0.5, tol):
+        return "walking trot" if duty > 0.5 else "trot"
+    if _near(diag, 0.0, tol):
+        return "pace"
+    return "lateral-sequence walk" if diag < 0.5 else "diagonal-sequence walk"
+
+
+def disp(pos: np.ndarray, duration: float, v_max: float) -> float:
+    """Eq. 6.1: |dz|^2 dz / (ds |dr| T V_max); dz forward (+x), dr net, ds path length."""
+    pos = np.asarray(pos, dtype=float)[:, :2]
+    if len(pos) < 2 or duration <= 0:
+        raise AnalysisError("disp needs a trajectory of at least two samples")
+    dz = pos[-1, 0] - pos[0, 0]
+    dr = float(np.linalg.norm(pos[-1] - pos[0]))
+    ds = float(np.sum(np.linalg.norm(np.diff(pos, axis=0), axis=1)))
+    if ds == 0.0 or dr == 0.0:
+        return 0.0
+    return float(abs(dz) ** 2 * dz / (ds * dr * duration * v_max))
+
+
+def _per_cycle(acc: np.ndarray, gyro: np.ndarray, bounds: list[tuple[int, int]]):
+    acc_min, ang_pp = [], []
+    for a, b in bounds:
+        seg_a = acc[a:b] - acc[a:b].mean(axis=0)   # DC (gravity, mean tilt) removed
+        seg_g = gyro[a:b] - gyro[a:b].mean(axis=0)
+        acc_min.append(np.abs(seg_a.min(axis=0)))   # eq. 6.2, per axis
+        ang_pp.append(seg_g.max(axis=0) - seg_g.min(axis=0))  # eq. 6.3, per axis
+    return np.array(acc_min), np.array(ang_pp)
+
+
+def stab_harm(acc: np.ndarray, gyro: np.ndarray, bounds: list[tuple[int, int]]):
+    """Eqs 6.2-6.13: worst-cycle stability and harmony; returns (stab, harm, details)."""
+    if not bounds:
+        raise AnalysisError("no complete gait cycle to compute stab and harm")
+    acc_min, ang_pp = _per_cycle(np.asarray(acc, float), np.asarray(gyro, float), bounds)
+    a_min, pp = acc_min.max(axis=1), ang_pp.max(axis=1)              # eqs 6.4-6.5
+    a_final, pp_final = float(a_min.max()), float(pp.max())          # eqs 6.6-6.7
+    stab = (math.exp(-0.1 * a_final) + math.exp(-0.1 * pp_final)) / 2.0   # eq. 6.8
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ri_a = np.where(acc_min.max(axis=1) > 0, acc_min.min(axis=1) / acc_min.max(axis=1), 1.0)
+        ri_pp = np.where(ang_pp.max(axis=1) > 0, ang_pp.min(axis=1) / ang_pp.max(axis=1), 1.0)
+    harm = (float(ri_a.min()) + float(ri_pp.min())) / 2.0            # eqs 6.9-6.13
+    return stab, harm, {"A_min_final": a_final, "PP_final": pp_final,
+                        "RI_a_final": float(ri_a.min()), "RI_PP_final": float(ri_pp.min())}
+
+
+def reward(d: float, stab: float, harm: float, s: Settings) -> float:
+    """Eq. 6.14."""
+    s.check()
+    return s.w_disp * d + s.w_stab * stab + s.w_harm * harm
+
+
+@dataclass
+class GaitMetrics:
+    distance_m: float
+    speed_mps: float
+    legs: dict[str, dict]
+    phase_lag: dict[str, float]
+    gait: str
+    disp: float
+    stab: float
+    harm: float
+    reward: float
+    details: dict = field(default_factory=dict)
+
+
+def analyze(t: np.ndarray, foot_force: np.ndarray, trunk_pos: np.ndarray, acc: np.ndarray,
+            gyro: np.ndarray, s: Settings | None = None) -> tuple[GaitMetrics, np.ndarray]:
+    """All gait metrics over the analysis window; returns (metrics, contact of every sample)."""
+    s = s or Settings()
+    s.check()
+    t = np.asarray(t, dtype=float)
+    if len(t) < 3:
+        raise AnalysisError("the traces are empty or too short to analyse")
+    dt = float(t[1] - t[0])
+    contact = contact_from_force(foot_force, dt, s)
+    start = s.window_start_s if t[-1] > 2 * s.window_start_s else t[-1] / 3.0
+    end = t[-1] if s.window_end_s is None else min(s.window_end_s, t[-1])
+    w = (t >= start) & (t <= end)
+    if w.sum() < 3:
+        raise AnalysisError(f"the window {start:g}-{end:g} s holds no samples")
+    c, pos = contact[w], np.asarray(trunk_pos)[w]
+    duration = float(t[w][-1] - t[w][0])
+    legs = {leg: asdict(leg_stats(c[:, i], dt)) for i, leg in enumerate(LEGS)}
+    lags = phase_lags(c)
+    duty = float(np.mean([legs[leg]["duty_factor"] for leg in LEGS]))
+    td, _ = edges(c[:, LEGS.index(s.cycle_leg)])
+    bounds = list(zip(td[:-1], td[1:], strict=True))
+    stab, harm, details = stab_harm(np.asarray(acc)[w], np.asarray(gyro)[w], bounds)
+    d = disp(pos, duration, s.v_max_mps)
+    distance = float(pos[-1, 0] - pos[0, 0])
+    details["window_s"] = [float(t[w][0]), float(t[w][-1])]
+    return GaitMetrics(distance, distance / duration, legs, lags, gait_label(lags, duty), d,
+                       stab, harm, reward(d, stab, harm, s), details), contact

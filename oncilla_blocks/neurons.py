@@ -1,0 +1,224 @@
+"""The reflex network of thesis section 5.1 as blocks, legs as lanes.
+
+Angles in degrees, forces in N, rates in deg/s, activities dimensionless in [0, 1].
+"""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from blocks import Block, Port, register
+
+ACTIVITY = Port(unit="1", range=(0.0, 1.0))
+RATE = Port(unit="deg/s", range=(-500.0, 500.0))
+DEG_PORT = Port(unit="deg", range=(-30.0, 30.0))
+KNEE_PORT = Port(unit="deg", range=(60.0, 90.0))
+FORCE_PORT = Port(unit="N", range=(0.0, 40.0))
+EXP_CAP = 700.0  # math.exp overflows past ~709; a saturated logistic is 0 or 1 anyway
+
+
+class _P(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _Interneuron(Block):
+    """mu = 1 / (1 + exp(-b (u - Theta))), or active below Theta when ``below`` is set.
+
+    Eqs 5.1 (AEP, above), 5.2 (PEP, below), 5.3 (GC), 5.4 (DC), 5.5 (Load): 0.5 at Theta.
+    """
+
+    kind = "interneuron"
+
+    class Params(_P):
+        threshold: float = Field(description="Theta: the value at which mu = 0.5")
+        slope: float = Field(1.0, gt=0.0, description="b, per unit of the input")
+        below: bool = Field(False, description="active when the input is below the threshold")
+
+    outputs = {"mu": ACTIVITY, "not_mu": ACTIVITY}
+
+    @staticmethod
+    def output(u, threshold, slope, below):
+        z = slope * (u - threshold)
+        z = z - 2.0 * z * below
+        mu = 1.0 / (1.0 + math.exp(min(EXP_CAP, -z)))
+        return mu, 1.0 - mu
+
+
+@register
+class AngleInterneuron(_Interneuron):
+    __doc__ = _Interneuron.__doc__
+    type_name = "interneuron.angle"
+    inputs = {"u": DEG_PORT}
+
+
+@register
+class ForceInterneuron(_Interneuron):
+    __doc__ = _Interneuron.__doc__
+    type_name = "interneuron.force"
+    inputs = {"u": FORCE_PORT}
+
+
+@register
+class Motoneuron(Block):
+    """Wadden & Ekeberg leaky integrators, eqs 5.9-5.11.
+
+    tau xi+' = sum(w mu) over excitatory synapses - xi+, likewise xi- over inhibitory ones;
+    Psi = max(0, 1 - exp((Theta - xi+) Gamma) - xi-), so Psi = 0 while xi+ <= Theta and
+    Psi < 1 always. Integrated exactly over a step (exponential decay), for any dt / tau.
+    """
+
+    type_name = "motoneuron"
+    kind = "motoneuron"
+
+    class Params(_P):
+        tau: float = Field(0.01, gt=0.0, description="time constant [s] (not in the thesis)")
+        gain: float = Field(5.0, gt=0.0, description="Gamma (not in the thesis)")
+        theta: float = Field(0.1, ge=0.0, lt=1.0, description="activation threshold Theta")
+        exc0: float = Field(0.0, ge=0.0, description="initial xi+ (start-up phase)")
+        inh0: float = Field(0.0, ge=0.0, description="initial xi-")
+
+    inputs = {"exc": Port(unit="1", range=(0.0, 2.0), summing=True, doc="excitatory synapses"),
+              "inh": Port(unit="1", range=(0.0, 2.0), summing=True, doc="inhibitory synapses")}
+    outputs = {"psi": ACTIVITY}
+    state = {"xp": "exc0", "xm": "inh0"}
+
+    @staticmethod
+    def output(xp, xm, gain, theta):
+        return max(0.0, 1.0 - math.exp(min(EXP_CAP, (theta - xp) * gain)) - xm)
+
+    @staticmethod
+    def update(xp, xm, exc, inh, tau, dt):
+        a = math.exp(-dt / tau)
+        return exc + (xp - exc) * a, inh + (xm - inh) * a
+
+
+@register
+class StumblingReflex(Block):
+    """Stumbling reflex, eqs 5.6-5.7, gated by dorsum contact and active in swing only.
+
+    zeta_StH = -w lambda sin(theta_h - Theta_StH), zeta_StK = -w lambda sin(theta_k - Theta_StK),
+    times mu_DC and the swing gate (1 - mu_GC).
+    """
+
+    type_name = "reflex.stumbling"
+    kind = "direct_action"
+
+    class Params(_P):
+        w: float = Field(1.0, ge=0.0, le=1.0, description="connection strength (0 = off)")
+        rate: float = Field(1500.0, ge=0.0, description="lambda_St, attractor strength [deg/s]")
+        hip_target: float = Field(-10.0, description="Theta_StH [deg]")
+        knee_target: float = Field(110.0, description="Theta_StK [deg]")
+
+    inputs = {"hip": DEG_PORT, "knee": KNEE_PORT, "dorsum": ACTIVITY,
+              "swing": Port(unit="1", range=(0.0, 1.0), doc="1 in swing (1 - mu_GC)")}
+    outputs = {"hip_rate": RATE, "knee_rate": RATE}
+
+    @staticmethod
+    def output(hip, knee, dorsum, swing, w, rate, hip_target, knee_target):
+        g = w * rate * dorsum * swing
+        return (-g * math.sin(math.radians(hip - hip_target)),
+                -g * math.sin(math.radians(knee - knee_target)))
+
+
+@register
+class VestibulospinalReflex(Block):
+    """Vestibulospinal reflex on the knee, eq. 5.8, active in stance only.
+
+    zeta_VR = -w lambda sin(theta_k - delta), delta = theta_k + s BPA, s = +1 fore, -1 hind
+    (section 7.1.2): nose up (climbing) flexes the fore knees and extends the hind ones.
+    """
+
+    type_name = "reflex.vestibulospinal"
+    kind = "direct_action"
+
+    class Params(_P):
+        w: float = Field(1.0, ge=0.0, le=1.0, description="connection strength (0 = off)")
+        rate: float = Field(100.0, ge=0.0, description="lambda_VR [deg/s]")
+        sign: float = Field(1.0, ge=-1.0, le=1.0, description="+1 fore, -1 hind")
+
+    inputs = {"knee": KNEE_PORT, "pitch": Port(unit="deg", range=(-20.0, 20.0)),
+              "stance": Port(unit="1", range=(0.0, 1.0), doc="1 in stance (mu_GC)")}
+    outputs = {"knee_rate": RATE}
+
+    @staticmethod
+    def output(knee, pitch, stance, w, rate, sign):
+        delta = knee + sign * pitch
+        return -w * rate * stance * math.sin(math.radians(knee - delta))
+
+
+@register
+class HipOutput(Block):
+    """Hip joint output, eq. 5.12: theta_h' = -(alpha_h Psi_stance - gamma_h Psi_swing) + zeta.
+
+    Integrated (forward Euler) to the position command, clipped to [lo, hi].
+    """
+
+    type_name = "joint.hip"
+    kind = "output"
+
+    class Params(_P):
+        alpha: float = Field(45.0, ge=0.0, description="alpha_h, stance rate [deg/s]")
+        gamma: float = Field(400.0, ge=0.0, description="gamma_h, swing rate [deg/s]")
+        theta0: float = Field(0.0, description="start command [deg]")
+        lo: float = Field(-40.0, description="command floor [deg]")
+        hi: float = Field(40.0, description="command ceiling [deg]")
+
+    inputs = {"stance": ACTIVITY, "swing": ACTIVITY,
+              "zeta": Port(unit="deg/s", range=(-500.0, 500.0), summing=True)}
+    outputs = {"cmd": DEG_PORT}
+    state = {"theta": "theta0"}
+
+    @staticmethod
+    def output(theta):
+        return theta
+
+    @staticmethod
+    def update(theta, stance, swing, zeta, alpha, gamma, lo, hi, dt):
+        rate = -(alpha * stance - gamma * swing) + zeta
+        return min(hi, max(lo, theta + dt * rate))
+
+
+@register
+class KneeOutput(Block):
+    """Knee joint output, eq. 5.13: theta_k' = -(alpha_k Psi_td - gamma_k Psi_lo) + repellers + zeta.
+
+    Repellers g (theta - Theta_lim) exp(-(theta - Theta_lim)^2 / 2 sigma^2) at both limits push
+    the command away from them; the command is clipped to [lo, hi] as well, since a repeller
+    only holds while g sigma exp(-1/2) exceeds the motoneuron rates.
+    """
+
+    type_name = "joint.knee"
+    kind = "output"
+
+    class Params(_P):
+        alpha: float = Field(300.0, ge=0.0, description="alpha_k, touchdown rate [deg/s]")
+        gamma: float = Field(500.0, ge=0.0, description="gamma_k, liftoff rate [deg/s]")
+        theta0: float = Field(65.0, description="start command [deg]")
+        kmin: float = Field(60.0, description="Theta_k,min, lower repeller [deg]")
+        kmax: float = Field(75.0, description="Theta_k,max, upper repeller [deg]")
+        g_lim: float = Field(500.0, ge=0.0, description="repeller strength [1/s]")
+        sigma: float = Field(2.0, gt=0.0, description="repeller width [deg]")
+        lo: float = Field(58.0, description="command floor [deg]")
+        hi: float = Field(130.0, description="command ceiling [deg]")
+
+    inputs = {"touchdown": ACTIVITY, "liftoff": ACTIVITY,
+              "zeta": Port(unit="deg/s", range=(-500.0, 500.0), summing=True)}
+    outputs = {"cmd": KNEE_PORT}
+    state = {"theta": "theta0"}
+
+    @staticmethod
+    def output(theta):
+        return theta
+
+    @staticmethod
+    def update(theta, touchdown, liftoff, zeta, alpha, gamma, kmin, kmax, g_lim, sigma, lo, hi,
+               dt):
+        dmax = theta - kmax
+        dmin = theta - kmin
+        s2 = 2.0 * sigma * sigma
+        rate = (-(alpha * touchdown - gamma * liftoff)
+                + g_lim * dmax * math.exp(-dmax * dmax / s2)
+                + g_lim * dmin * math.exp(-dmin * dmin / s2) + zeta)
+        return min(hi, max(lo, theta + dt * rate))

@@ -1,0 +1,232 @@
+"""Figures and the run report (report.md, report.html with figures inline)."""
+
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from blocks.atomic import write_bytes, write_text  # noqa: E402
+
+from .analysis import LEGS  # noqa: E402
+
+THESIS_A = {  # Table 7.2, experiment A, for the report's side column
+    "T_sw": {"FL": "0.115 ± 0.068", "FR": "0.128 ± 0.056", "HL": "0.117 ± 0.006",
+             "HR": "0.119 ± 0.006"},
+    "T_st": {"FL": "0.344 ± 0.162", "FR": "0.425 ± 0.163", "HL": "0.597 ± 0.023",
+             "HR": "0.596 ± 0.022"},
+    "beta": {"FL": "0.749", "FR": "0.768", "HL": "0.836", "HR": "0.834"},
+    "disp": "0.850", "harm": "0.017", "stab": "0.412", "v": "0.086",
+}
+
+
+def _save(fig, out: Path, name: str) -> list[Path]:
+    paths = []
+    for ext in ("png", "svg"):
+        p = out / f"{name}.{ext}"
+        import io
+
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext, dpi=120, bbox_inches="tight")
+        write_bytes(p, buf.getvalue())
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+def stepping_sequence(t, contact, out: Path, window=None, title="Stepping sequence"):
+    """Black bars where each foot is on the ground, legs as rows (Fig. 7.5)."""
+    fig, ax = plt.subplots(figsize=(10, 2.4))
+    sel = np.ones(len(t), bool) if window is None else (t >= window[0]) & (t <= window[1])
+    tt = t[sel]
+    for row, leg in enumerate(LEGS):
+        c = contact[sel, row].astype(np.int8)
+        starts = np.where(np.diff(np.r_[0, c]) == 1)[0]
+        ends = np.where(np.diff(np.r_[c, 0]) == -1)[0]
+        bars = [(tt[a], tt[min(b, len(tt) - 1)] - tt[a]) for a, b in zip(starts, ends,
+                                                                          strict=True)]
+        ax.broken_barh(bars, (row - 0.35, 0.7), facecolors="black")
+    ax.set_yticks(range(len(LEGS)), LEGS)
+    ax.invert_yaxis()
+    ax.set_xlabel("time (s)")
+    ax.set_xlim(tt[0], tt[-1])
+    ax.set_title(title)
+    return _save(fig, out, "stepping_sequence")
+
+
+def leg_traces(tr: dict, leg: str, out: Path, window) -> list[Path]:
+    """One leg's hip and knee with their motoneurons and interneurons (Figs. 7.3-7.4)."""
+    i = LEGS.index(leg)
+    t = tr["t"]
+    sel = (t >= window[0]) & (t <= window[1])
+
+    def get(name):
+        v = tr.get(name)
+        return None if v is None else (v[sel, i] if v.ndim == 2 else v[sel])
+
+    fig, axes = plt.subplots(4, 1, figsize=(10, 8), sharex=True)
+    axes[0].plot(t[sel], get("hip"), label="hip θh (measured)")
+    if get("hip.cmd") is not None:
+        axes[0].plot(t[sel], get("hip.cmd"), "--", label="hip command")
+    axes[0].set_ylabel("deg")
+    axes[1].plot(t[sel], get("knee"), label="knee θk (measured)")
+    if get("knee.cmd") is not None:
+        axes[1].plot(t[sel], get("knee.cmd"), "--", label="knee command")
+    axes[1].set_ylabel("deg")
+    for name, style in (("stance.psi", "--"), ("swing.psi", "-"), ("touchdown.psi", "--"),
+                        ("liftoff.psi", "-")):
+        v = get(name)
+        if v is not None:
+            axes[2].plot(t[sel], v, style, label="Ψ " + name.split(".")[0])
+    axes[2].set_ylabel("Ψ")
+    for name in ("mu_gc.mu", "mu_aep.mu", "mu_pep.mu", "mu_load.mu"):
+        v = get(name)
+        if v is not None:
+            axes[3].plot(t[sel], v, label="μ " + name.split(".")[0][3:].upper())
+    axes[3].set_ylabel("μ")
+    axes[3].set_xlabel("time (s)")
+    for ax in axes:
+        if ax.lines:
+            ax.legend(loc="upper right", fontsize=7, ncol=4)
+    fig.suptitle(f"{leg}: joints, motoneurons and interneurons")
+    return _save(fig, out, f"leg_{leg}")
+
+
+def body_attitude(tr: dict, out: Path) -> list[Path]:
+    """Body pitch and roll (Fig. 7.12)."""
+    fig, ax = plt.subplots(figsize=(10, 3))
+    ax.plot(tr["t"], tr["trunk_rpy"][:, 1], label="pitch (+ nose up)")
+    ax.plot(tr["t"], tr["trunk_rpy"][:, 0], label="roll")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("deg")
+    ax.legend()
+    ax.set_title("Body attitude")
+    return _save(fig, out, "body_attitude")
+
+
+def cpg_phase(tr: dict, out: Path, window) -> list[Path] | None:
+    """CPG phase against mu_GC per leg (Fig. 7.14), for hybrid runs."""
+    phase = tr.get("cpg.phase")
+    gc = tr.get("mu_gc.mu")
+    if phase is None or gc is None:
+        return None
+    t = tr["t"]
+    sel = (t >= window[0]) & (t <= window[1])
+    fig, axes = plt.subplots(4, 1, figsize=(10, 7), sharex=True)
+    for i, leg in enumerate(LEGS):
+        axes[i].plot(t[sel], np.mod(phase[sel, i], 2 * np.pi) / (2 * np.pi), label="φ / 2π")
+        axes[i].plot(t[sel], gc[sel, i], "--", label="μ GC")
+        axes[i].set_ylabel(leg)
+    axes[0].legend(loc="upper right", fontsize=7)
+    axes[-1].set_xlabel("time (s)")
+    return _save(fig, out, "cpg_phase")
+
+
+def _fmt(mean, sd) -> str:
+    return "n/a" if mean is None else f"{mean:.3f} ± {sd:.3f}"
+
+
+def table_rows(metrics: dict) -> list[tuple[str, str, str, str]]:
+    """(param, limb, ours, thesis A) rows laid out like Table 7.2."""
+    rows = []
+    legs = metrics.get("legs") or {}
+    for key, label in (("T_sw", "T_sw (s)"), ("T_st", "T_st (s)")):
+        for leg in LEGS:
+            s = legs.get(leg)
+            ours = _fmt(s[f"{key}_mean_s"], s[f"{key}_sd_s"]) if s else "n/a"
+            rows.append((label, leg, ours, THESIS_A[key][leg]))
+    for leg in LEGS:
+        s = legs.get(leg)
+        rows.append(("β", leg, f"{s['duty_factor']:.3f}" if s else "n/a",
+                     THESIS_A["beta"][leg]))
+    for key in ("disp", "harm", "stab"):
+        v = metrics.get(key)
+        rows.append((key, "", "n/a" if v is None else f"{v:.3f}", THESIS_A[key]))
+    rows.append(("v (m/s)", "", f"{metrics['speed_mps']:.3f}", THESIS_A["v"]))
+    return rows
+
+
+def write_report(run_dir: Path, tr: dict, metrics: dict, run: dict) -> None:
+    fig_dir = run_dir / "figures"
+    fig_dir.mkdir(exist_ok=True)
+    t = tr["t"]
+    end = float(t[-1]) if len(t) else 0.0
+    w = metrics.get("details", {}).get("window_s") or [0.0, end]
+    zoom = (max(w[0], end - 5.0), end)
+    figures = [("Stepping sequence", stepping_sequence(t, tr["contact"], fig_dir, zoom)[0])]
+    figures.append(("Hind left leg", leg_traces(tr, "HL", fig_dir, (max(0, end - 3), end))[0]))
+    figures.append(("Body attitude", body_attitude(tr, fig_dir)[0]))
+    cpg = cpg_phase(tr, fig_dir, zoom)
+    if cpg:
+        figures.append(("CPG phase and ground contact", cpg[0]))
+    lag = metrics.get("phase_lag") or {}
+    lines = [f"# Run report: {run.get('graph', '')}", "",
+             f"- status: **{metrics['status']}**"
+             + (f" at {metrics['fall_time_s']:.2f} s" if metrics.get("fall_time_s") else ""),
+             f"- duration {metrics['duration_s']:.1f} s, seed {metrics['seed']}, "
+             f"noise {run.get('noise', 0)}, sensor delay {run.get('sensor_delay', '0')}, "
+             f"terrain {run.get('terrain', 'flat')}",
+             f"- distance {metrics['distance_m']:.3f} m, speed {metrics['speed_mps']:.3f} m/s",
+             f"- gait: **{metrics.get('gait')}**; phase lags (cycles) "
+             + ", ".join(f"{k} {v:.2f}" for k, v in lag.items()),
+             f"- reward {metrics.get('reward') if metrics.get('reward') is None else round(metrics['reward'], 3)}"
+             f" (analysis window {w[0]:.1f}-{w[1]:.1f} s)", ""]
+    if metrics.get("analysis_error"):
+        lines += [f"Analysis: {metrics['analysis_error']}", ""]
+    lines += ["| param | limb | this run | thesis A (Table 7.2) |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in table_rows(metrics)]
+    lines.append("")
+    for title, path in figures:
+        lines += [f"## {title}", "", f"![{title}](figures/{path.name})", ""]
+    md = "\n".join(lines)
+    write_text(run_dir / "report.md", md)
+    write_text(run_dir / "report.html", _html(md, run_dir))
+
+
+def _html(md: str, run_dir: Path) -> str:
+    """A tiny markdown-to-HTML for our own report: headings, bullets, one table, images."""
+    out, in_table, in_list = [], False, False
+    for line in md.splitlines():
+        if line.startswith("|"):
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if set("".join(cells)) <= set("-"):
+                continue
+            if not in_table:
+                out.append("<table border=1 cellpadding=3>")
+                in_table = True
+                out.append("<tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cells))
+                continue
+            out.append("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in cells))
+            continue
+        if in_table:
+            out.append("</table>")
+            in_table = False
+        if line.startswith("- "):
+            if not in_list:
+                out.append("<ul>")
+                in_list = True
+            text = html.escape(line[2:]).replace("**", "")
+            out.append(f"<li>{text}</li>")
+            continue
+        if in_list:
+            out.append("</ul>")
+            in_list = False
+        if line.startswith("!["):
+            src = line[line.index("(") + 1:-1]
+            data = base64.b64encode((run_dir / src).read_bytes()).decode()
+            out.append(f'<img src="data:image/png;base64,{data}" style="max-width:100%">')
+        elif line.startswith("## "):
+            out.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("# "):
+            out.append(f"<h1>{html.escape(line[2:])}</h1>")
+        elif line:
+            out.append(f"<p>{html.escape(line)}</p>")
+    if in_table:
+        out.append("</table>")
+    return "<!doctype html><meta charset=utf-8><title>run report</title>\n" + "\n".join(out)

@@ -1,0 +1,224 @@
+"""The `blocks` command: validate, visualize, list, schema, run, analyze, compare, bench,
+view, render. User mistakes print one located line each and exit 2, without a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+# offscreen rendering needs its GL backend chosen before mujoco is first imported
+os.environ.setdefault("MUJOCO_GL", "egl")
+from pathlib import Path
+
+from blocks.errors import GraphError
+from oncilla_blocks.analysis import AnalysisError
+
+EXIT_USER = 2
+
+
+def _cmd_validate(args) -> int:
+    from blocks import load
+
+    failed = 0
+    for path in args.files:
+        try:
+            load(path)
+            print(f"{path}: ok")
+        except GraphError as exc:
+            failed += 1
+            for problem in exc.problems:
+                print(problem, file=sys.stderr)
+    return EXIT_USER if failed else 0
+
+
+def _cmd_visualize(args) -> int:
+    from blocks import load
+    from blocks.visualize import write_diagram
+
+    graph = load(args.file)
+    write_diagram(graph, Path(args.out))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _cmd_list(args) -> int:
+    from blocks.block import registry
+
+    for name, cls in sorted(registry().items()):
+        if args.type and args.type != name:
+            continue
+        doc = (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        print(f"{name}  [{cls.kind}]  {doc}")
+        for title, ports in (("in", cls.inputs), ("out", cls.outputs)):
+            for pname, p in ports.items():
+                extra = " (synapse: sums edges)" if p.summing else ""
+                lanes = f" x{p.lanes}" if p.lanes else ""
+                print(f"    {title:3} {pname}{lanes} [{p.unit}] range {p.range}{extra}")
+        for pname, f in cls.Params.model_fields.items():
+            print(f"    param {pname} = {f.default!r}  {f.description or ''}")
+    return 0
+
+
+def _cmd_schema(args) -> int:
+    from blocks.spec import json_schema
+
+    text = json.dumps(json_schema(), indent=2)
+    if args.out:
+        from blocks.atomic import write_text
+
+        write_text(args.out, text + "\n")
+    else:
+        print(text)
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .run import RunOptions, execute
+
+    opts = RunOptions(graph=args.graph, duration=args.duration, seed=args.seed, out=args.out,
+                      sets=args.set or [], record=args.record or [], noise=args.noise,
+                      sensor_delay=args.sensor_delay, terrain=args.terrain, mode=args.mode,
+                      video=args.video)
+    out, run = execute(opts)
+    print(f"{run['status']}: {run['duration_s']:.2f} s simulated in {run['wall_s']:.2f} s "
+          f"({run['backend']}) -> {out}")
+    if run["reason"]:
+        print(f"  {run['reason']}")
+    metrics_path = out / "metrics.json"
+    if metrics_path.exists():
+        m = json.loads(metrics_path.read_text())
+        print(f"  distance {m['distance_m']:.3f} m, speed {m['speed_mps']:.3f} m/s, "
+              f"gait {m.get('gait')}, reward {m.get('reward')}")
+    return 0 if run["status"] in ("completed", "fell") else 1
+
+
+def _cmd_analyze(args) -> int:
+    from .analyze import analyze_run
+
+    window = None
+    if args.window:
+        a, _, b = args.window.partition(":")
+        window = (float(a or 0.0), float(b) if b else None)
+    m = analyze_run(args.run_dir, window)
+    print(json.dumps({k: m[k] for k in ("status", "speed_mps", "gait", "disp", "stab", "harm",
+                                        "reward")}, indent=1))
+    return 0
+
+
+def _cmd_compare(args) -> int:
+    from oncilla_blocks.thesis import TABLES, table_7_2
+
+    from .analyze import compare
+
+    thesis = None
+    if args.thesis:
+        if args.thesis not in TABLES:
+            print(f"--thesis: unknown table '{args.thesis}'; choose from "
+                  f"{', '.join(TABLES)}", file=sys.stderr)
+            return EXIT_USER
+        thesis = table_7_2(TABLES[args.thesis])
+    print(compare([Path(d) for d in args.run_dirs], thesis,
+                  Path(args.out) if args.out else None), end="")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    from .bench import bench
+
+    return bench(args)
+
+
+def _cmd_render(args) -> int:
+    from oncilla_blocks.render import render_run
+
+    path = render_run(Path(args.run_dir), Path(args.output), fps=args.fps)
+    print(f"wrote {path}")
+    return 0
+
+
+def _cmd_view(args) -> int:
+    from oncilla_blocks.render import view
+
+    return view(args.target)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="blocks", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("validate", help="check graph files; one line per problem")
+    s.add_argument("files", nargs="+")
+    s.set_defaults(fn=_cmd_validate)
+
+    s = sub.add_parser("visualize", help="draw a graph (.svg, .png, .dot, .mmd)")
+    s.add_argument("file")
+    s.add_argument("-o", "--out", required=True)
+    s.set_defaults(fn=_cmd_visualize)
+
+    s = sub.add_parser("list", help="block types with their ports and parameters")
+    s.add_argument("type", nargs="?")
+    s.set_defaults(fn=_cmd_list)
+
+    s = sub.add_parser("schema", help="JSON Schema of the graph file format")
+    s.add_argument("-o", "--out")
+    s.set_defaults(fn=_cmd_schema)
+
+    s = sub.add_parser("run", help="step a graph and write a run folder")
+    s.add_argument("graph")
+    s.add_argument("--duration", type=float, default=10.0, help="seconds (default 10)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--out", help="run folder (default runs/GRAPH-TIME)")
+    s.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="node.param=V, edge_name.weight=V or constant=V; repeatable")
+    s.add_argument("--record", action="append", metavar="PATTERN",
+                   help="signals to record, e.g. 'psi.*' or '*.psi'; repeatable")
+    s.add_argument("--noise", type=float, default=0.0,
+                   help="white noise on sensors and commands, as a share of each range")
+    s.add_argument("--sensor-delay", default="0", help="delay from sensors, e.g. 12ms")
+    s.add_argument("--terrain", choices=("flat", "ramp", "obstacle"))
+    s.add_argument("--mode", choices=("compiled", "interpreted"), default="compiled")
+    s.add_argument("--video", action="store_true", help="also render walk.mp4")
+    s.set_defaults(fn=_cmd_run)
+
+    s = sub.add_parser("analyze", help="recompute metrics and figures of a run folder")
+    s.add_argument("run_dir")
+    s.add_argument("--window", help="analysis window A:B in seconds")
+    s.set_defaults(fn=_cmd_analyze)
+
+    s = sub.add_parser("compare", help="side-by-side table of runs")
+    s.add_argument("run_dirs", nargs="+")
+    s.add_argument("--thesis", help="add a thesis column, e.g. 7.2A")
+    s.add_argument("-o", "--out", help="also write the table (markdown) here")
+    s.set_defaults(fn=_cmd_compare)
+
+    s = sub.add_parser("bench", help="microseconds per step: modes, plant, closed loop")
+    s.add_argument("graph", nargs="?")
+    s.add_argument("--plant", action="store_true", help="the raw plant alone")
+    s.add_argument("--steps", type=int, default=20000)
+    s.set_defaults(fn=_cmd_bench)
+
+    s = sub.add_parser("render", help="replay a run folder offscreen into a video")
+    s.add_argument("run_dir")
+    s.add_argument("-o", "--output", default="walk.mp4")
+    s.add_argument("--fps", type=int, default=30)
+    s.set_defaults(fn=_cmd_render)
+
+    s = sub.add_parser("view", help="MuJoCo's interactive viewer on a model or a run")
+    s.add_argument("target", nargs="?", default="flat")
+    s.set_defaults(fn=_cmd_view)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.fn(args)
+    except GraphError as exc:
+        for problem in exc.problems:
+            print(problem, file=sys.stderr)
+        return EXIT_USER
+    except (FileNotFoundError, AnalysisError) as exc:
+        print(f"blocks {args.command}: {exc}", file=sys.stderr)
+        return EXIT_USER

@@ -1,0 +1,130 @@
+"""`blocks run`: build the graph with the command line's disturbances, step it, write the folder.
+
+A run folder holds traces.npz, graph.resolved.yaml, run.json and, for Oncilla runs,
+metrics.json, report.md, report.html and figures/. Every file is written atomically, and a
+run that stops early (fall, error, Ctrl-C) still writes all of them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import platform
+import subprocess
+import time
+from dataclasses import dataclass, field
+from importlib.metadata import version
+from pathlib import Path
+
+import numpy as np
+
+from blocks import Simulator, build, resolve
+from blocks.disturb import add_delay, add_noise
+from blocks.loader import resolved_yaml
+from blocks.plan import unmatched_patterns
+from blocks.spec import parse_duration
+
+from blocks.atomic import write_json, write_npz, write_text
+
+
+@dataclass
+class RunOptions:
+    graph: str
+    duration: float = 10.0
+    seed: int = 0
+    out: str | None = None
+    sets: list[str] = field(default_factory=list)
+    record: list[str] = field(default_factory=list)
+    noise: float = 0.0
+    sensor_delay: str = "0"
+    terrain: str | None = None
+    mode: str = "compiled"
+    video: bool = False
+
+
+def _git_revision() -> str | None:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                              check=True, cwd=Path(__file__).parent).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return None
+
+
+def prepare(opts: RunOptions):
+    """Resolve, disturb and build: the graph exactly as it will run."""
+    sets = list(opts.sets)
+    res = resolve(opts.graph, sets)
+    if opts.terrain:
+        _set_on_boundaries(res, "terrain", opts.terrain)
+    add_noise(res, opts.noise)
+    if parse_duration(opts.sensor_delay) > 0:
+        add_delay(res, opts.sensor_delay)
+    return res, build(res)
+
+
+def _set_on_boundaries(res, key: str, value) -> None:
+    from blocks.block import registry
+
+    types = registry()
+    for node in res.spec.nodes.values():
+        cls = types.get(node.type)
+        if cls is not None and cls.is_boundary() and key in cls.Params.model_fields:
+            node.params[key] = value
+
+
+def _plant_id(graph) -> str | None:
+    from oncilla_blocks.runfolder import PLANT_TYPE
+
+    return next((nid for nid, n in graph.nodes.items() if n.cls.type_name == PLANT_TYPE), None)
+
+
+def execute(opts: RunOptions) -> tuple[Path, dict]:
+    res, graph = prepare(opts)
+    plant = _plant_id(graph)
+    patterns = list(opts.record) + ([f"{plant}.*"] if plant else [])
+    if not opts.record and not plant:
+        patterns = ["*"]
+    missing = unmatched_patterns(graph, opts.record)
+    if missing:
+        from blocks.errors import GraphError, Problem
+
+        raise GraphError([Problem("--record", None, f"pattern '{p}' matches no signal")
+                          for p in missing])
+    out = Path(opts.out or f"runs/{Path(opts.graph).stem}-{time.strftime('%Y%m%d-%H%M%S')}")
+    out.mkdir(parents=True, exist_ok=True)
+    write_text(out / "graph.resolved.yaml", resolved_yaml(res))
+    sim = Simulator(graph, mode=opts.mode, record=patterns)
+    sim.reset(opts.seed)
+    try:
+        result = sim.run(opts.duration)
+    finally:
+        sim.close()
+    run = {
+        "graph": opts.graph, "status": result.status, "reason": result.reason,
+        "fall_time_s": result.duration_s if result.status == "fell" else None,
+        "duration_s": result.duration_s, "requested_s": opts.duration, "seed": opts.seed,
+        "dt": graph.dt, "mode": opts.mode, "backend": sim.backend, "noise": opts.noise,
+        "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
+        "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
+            resolved_yaml(res).encode()).hexdigest(),
+        "git_revision": _git_revision(), "python": platform.python_version(),
+        "versions": {p: version(p) for p in ("numpy", "mujoco", "pydantic", "networkx")},
+        "files": res.files,
+    }
+    traces = dict(result.traces)
+    if plant:
+        from oncilla_blocks.runfolder import standard_traces
+
+        traces.update(standard_traces(result.traces, plant, graph.dt))
+    else:
+        traces["t"] = np.arange(result.steps) * graph.dt
+    write_npz(out / "traces.npz", traces)
+    write_json(out / "run.json", run)
+    if plant:
+        from .analyze import analyze_run
+
+        analyze_run(out)
+        if opts.video:
+            from oncilla_blocks.render import render_run
+
+            render_run(out, out / "walk.mp4")
+    return out, run
