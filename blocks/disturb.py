@@ -51,6 +51,7 @@ def add_noise(res: Resolved, share: float) -> None:
                 spec.edges[i] = spec.edges[i].model_copy(update={"from_": f"{nid}.y"})
             spec.edges.append(EdgeSpec(**{"from": src, "to": f"{nid}.u"}))
             res.edge_where.append(where)
+            res.edge_key_lines.append({})
         for pname, port in cls.inputs.items():
             dst = f"{bid}.{pname}"
             drivers = [i for i, e in enumerate(spec.edges) if e.to == dst]
@@ -63,3 +64,4 @@ def add_noise(res: Resolved, share: float) -> None:
                 spec.edges[i] = spec.edges[i].model_copy(update={"to": f"{nid}.u"})
             spec.edges.append(EdgeSpec(**{"from": f"{nid}.y", "to": dst}))
             res.edge_where.append(where)
+            res.edge_key_lines.append({})

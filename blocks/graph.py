@@ -17,7 +17,7 @@ from pydantic import BaseModel, ValidationError
 
 from .block import Block, Port, registry
 from .errors import GraphError, Problem, suggest
-from .loader import Resolved, Where
+from .loader import Resolved, Where, where_edge_key
 from .spec import parse_duration
 
 DELAY_TOLERANCE = 1e-6  # fraction of a step
@@ -251,8 +251,10 @@ def build(res: Resolved) -> Graph:
         if inst is not None:
             nodes[nid] = inst
     edges: list[EdgeInst] = []
+    attempted: set[tuple[str, str]] = set()  # inputs whose edge failed: not "unconnected"
     for i, edge in enumerate(g.edges):
         where = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
+        attempted.add(tuple(edge.to.split(".", 1)) if "." in edge.to else (edge.to, ""))
         src = _lookup_port(edge.from_, nodes, g.nodes, where, "from", out)
         dst = _lookup_port(edge.to, nodes, g.nodes, where, "to", out)
         weight = _constant(edge.weight, g.constants, where, f"edge {edge.from_} -> {edge.to} "
@@ -272,14 +274,15 @@ def build(res: Resolved) -> Graph:
         try:
             delay = parse_duration(edge.delay)
         except ValueError as exc:
-            out.add(where, f"{text}: delay: {exc}")
+            out.add(where_edge_key(res, i, "delay"), f"{text}: delay: {exc}")
             continue
         steps = delay / dt
         if abs(steps - round(steps)) > DELAY_TOLERANCE:
-            out.add(where, f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
+            out.add(where_edge_key(res, i, "delay"), f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
                            f"control steps (dt = {dt * 1e3:g} ms)")
             continue
-        lane_src = _lane_map(edge, snode, sport, dnode, dport, g.maps, where, out)
+        lane_src = _lane_map(edge, snode, sport, dnode, dport, g.maps,
+                             where_edge_key(res, i, "map") if edge.map else where, out)
         if lane_src is None:
             continue
         try:
@@ -289,18 +292,20 @@ def build(res: Resolved) -> Graph:
             continue
         edges.append(EdgeInst(snode.id, sname, dnode.id, dname, weight,
                               int(round(steps)), edge.init, lane_src, where, edge.name))
-    _check_inputs(nodes, edges, out)
+    _check_inputs(nodes, edges, attempted, out)
     digraph, order = _order(nodes, edges, res, out)
     if out.problems:
         raise GraphError(out.problems)
     return Graph(dt, nodes, edges, order, res, digraph)
 
 
-def _check_inputs(nodes: dict[str, NodeInst], edges: list[EdgeInst], out: _Collector) -> None:
+def _check_inputs(nodes: dict[str, NodeInst], edges: list[EdgeInst], attempted: set,
+                  out: _Collector) -> None:
     for node in nodes.values():
         for pname, port in node.cls.inputs.items():
             into = [e for e in edges if e.dst == node.id and e.dst_port == pname]
-            if not into and not port.summing and port.default is None:
+            unwired = not into and (node.id, pname) not in attempted
+            if unwired and not port.summing and port.default is None:
                 out.add(node.where, f"node '{node.id}' input '{pname}' is not connected "
                                     f"(expects {port.unit})")
             if len(into) > 1 and not port.summing:

@@ -36,7 +36,15 @@ class Resolved:
     node_where: dict[str, Where] = field(default_factory=dict)
     param_where: dict[tuple[str, str], Where] = field(default_factory=dict)
     edge_where: list[Where] = field(default_factory=list)
+    edge_key_lines: list[dict[str, int]] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
+
+
+def where_edge_key(res: Resolved, i: int, key: str) -> Where:
+    """The line of one key of edge i (e.g. its 'map:'), else the edge's own line."""
+    file, line = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
+    lines = res.edge_key_lines[i] if i < len(res.edge_key_lines) else {}
+    return file, lines.get(key, line)
 
 
 def edge_key(edge: EdgeSpec) -> str:
@@ -93,6 +101,11 @@ def _load_one(path: Path) -> tuple[GraphSpec, LineDict]:
         raise GraphError(_pydantic_problems(exc, raw, str(path))) from None
 
 
+def _key_lines(raw: LineDict, i: int) -> dict[str, int]:
+    item = raw.get("edges", [])[i] if isinstance(raw.get("edges"), LineList) else None
+    return dict(item.key_lines) if isinstance(item, LineDict) else {}
+
+
 def _where_of(raw: LineDict, *loc) -> int | None:
     return _line_of(raw, loc)
 
@@ -122,6 +135,7 @@ def resolve(path: str | Path, sets: list[str] | None = None,
                 res.param_where[(nid, pname)] = (file, _where_of(raw, "nodes", nid, "params",
                                                                   pname))
         res.edge_where = [(file, _where_of(raw, "edges", i)) for i in range(len(spec.edges))]
+        res.edge_key_lines = [_key_lines(raw, i) for i in range(len(spec.edges))]
         problems = [Problem(file, _where_of(raw, "nodes", nid), f"node '{nid}': null removes a "
                                                                 "base node, but there is no base")
                     for nid, n in spec.nodes.items() if n is None]
@@ -159,6 +173,7 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
                     if e.from_.split(".")[0] != nid and e.to.split(".")[0] != nid]
             base.edges = [base.edges[i] for i in keep]
             res.edge_where = [res.edge_where[i] for i in keep]
+            res.edge_key_lines = [res.edge_key_lines[i] for i in keep]
             continue
         if nid in base.nodes:
             old = base.nodes[nid]
@@ -180,6 +195,7 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
             continue
         del base.edges[idx]
         del res.edge_where[idx]
+        del res.edge_key_lines[idx]
     for i, edge in enumerate(spec.edges):
         where = (file, _where_of(raw, "edges", i))
         idx = _find_edge(base.edges, edge.name) if edge.name else None
@@ -188,11 +204,13 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
         if idx is None:
             base.edges.append(edge)
             res.edge_where.append(where)
+            res.edge_key_lines.append(_key_lines(raw, i))
         else:
             old = base.edges[idx]
             base.edges[idx] = old.model_copy(update={k: getattr(edge, k)
                                                      for k in edge.model_fields_set})
             res.edge_where[idx] = where
+            res.edge_key_lines[idx] = _key_lines(raw, i)
     if problems:
         raise GraphError(problems)
 
@@ -236,6 +254,8 @@ def apply_sets(res: Resolved, sets: list[str]) -> None:
             if tail not in ("weight", "delay"):
                 problems.append(Problem(*where, f"'{key}': an edge takes weight or delay"))
                 continue
+            if isinstance(value, int | float) and not isinstance(value, bool):
+                value = float(value)  # the model's own type, as validation would give
             spec.edges[idx] = spec.edges[idx].model_copy(update={tail: value})
         else:
             names = list(spec.nodes) + [e.name for e in spec.edges if e.name]

@@ -1,6 +1,6 @@
 # Shared base of every Oncilla controller: legs as lanes, lane groups and cross-leg maps,
 # the plant, and the start pose. Controllers extend this file.
-description: Oncilla plant, legs as lanes
+description: Oncilla plant holding its start pose; controllers extend this file
 dt: 1ms
 lanes:
   legs: [FL, FR, HL, HR]
@@ -20,3 +20,9 @@ nodes:
   plant:
     type: oncilla.plant
     params: {hip0: $hip0, knee0: $knee0, terrain: flat}
+  # a standing controller: holds the start pose (controllers replace these by removing them)
+  hold_hip:  {type: constant, lanes: legs, params: {value: $hip0}}
+  hold_knee: {type: constant, lanes: legs, params: {value: $knee0}}
+edges:
+  - {from: hold_hip.y, to: plant.hip_cmd}
+  - {from: hold_knee.y, to: plant.knee_cmd}

@@ -4,9 +4,13 @@
 extends: base.yaml
 description: reflex controller (Ferreira 2014, section 5.1), experiment A
 constants:
-  b_angle: 1.0        # logistic slope per degree (not in the thesis)
+  b_angle: 3.0        # logistic slope per degree (not in the thesis); 1/deg let the swing
+                      # overshoot AEP by ~20 deg under the 12 ms delay, the foot then hung
+                      # in the air for 0.4 s before touching down
   b_force: 4.0        # re-tuned from 1/N: with a 1 N threshold, 1/N leaves mu_GC at 0.27 in the air
 nodes:
+  hold_hip: null        # the base's standing pose gives way to the network
+  hold_knee: null
   # sensory interneurons, eqs 5.1-5.5 (Table 7.1 thresholds)
   mu_gc:   {type: interneuron.force, lanes: legs, params: {threshold: 1.0, slope: $b_force}}
   mu_load: {type: interneuron.force, lanes: legs, params: {threshold: 8.0, slope: $b_force}}
@@ -24,16 +28,17 @@ nodes:
   # direct actions, eqs 5.6-5.8
   stumbling: {type: reflex.stumbling, lanes: legs,
               # Table 7.1 hip targets; the knee target re-tuned to our knee angle convention
-              # (flexion from straight, 65 at the stop): 100 lifts the foot ~4 cm
-              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 100.0}}
+              # (flexion from straight, 65 at the stop): 95, at the knee's upper repeller
+              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 95.0}}
   vestibular: {type: reflex.vestibulospinal, lanes: legs, params: {sign: {fore: 1, hind: -1}}}
   # joint outputs, eqs 5.12-5.13 (Table 7.1 rates)
   hip:  {type: joint.hip, lanes: legs, params: {alpha: 45, gamma: 400, theta0: $hip0}}
-  # knee limits are ours (the thesis gives none): the repeller at kmax keeps the stumbling
-  # flexion in range, the clip just above it holds it, since a command that gets past a
-  # repeller is pushed further away (liftoff timing limits normal steps to ~85 deg)
+  # knee limits are ours (the thesis gives none): the repeller at kmax bounds the liftoff
+  # and stumbling flexion, the clip just above it holds it (a command that gets past a
+  # repeller is pushed further away). 95 lifts the foot ~3.5 cm; 75 (a 1 cm lift) made
+  # steps scuff and the gait irregular on our plant
   knee: {type: joint.knee, lanes: legs,
-         params: {alpha: 300, gamma: 500, theta0: $knee0, kmin: 60, kmax: 105, hi: 107}}
+         params: {alpha: 300, gamma: 500, theta0: $knee0, kmin: 60, kmax: 95, hi: 97}}
 edges:
   - {from: plant.foot_force, to: mu_gc.u}
   - {from: plant.foot_force, to: mu_load.u}
@@ -45,7 +50,9 @@ edges:
   # single-limb network, Fig. 5.3
   - {from: mu_gc.mu, to: stance.exc}
   - {from: mu_gc.not_mu, to: swing.exc}
-  - {from: mu_aep.mu, to: swing.inh}
+  # weight 2 (the thesis has 1): the swing stops when mu_AEP reaches 0.5, not 1, which
+  # halves the AEP overshoot our servo lag and the sensor delay add
+  - {from: mu_aep.mu, to: swing.inh, weight: 2, name: aep_stops_swing}
   - {from: mu_aep.mu, to: touchdown.exc}
   - {from: pep_unloaded.y, to: liftoff.exc}
   # coordination, Figs. 5.4-5.5: a leg in the air inhibits its neighbours' liftoff

@@ -1,0 +1,32 @@
+"""Run one block in a throwaway graph, in both modes, and return its recorded outputs."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from blocks import Simulator, build
+from blocks.loader import Resolved
+from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
+
+
+def block_graph(type_name: str, params: dict | None = None, inputs: dict | None = None,
+                lanes: int = 1, dt: float = 1e-3):
+    """``inputs`` maps a port to a constant (or a list per lane) driving it."""
+    nodes = {"dut": NodeSpec(type=type_name, lanes=lanes, params=params or {})}
+    edges = []
+    for port, value in (inputs or {}).items():
+        nodes[f"in_{port}"] = NodeSpec(type="constant", lanes=lanes, params={"value": value})
+        edges.append(EdgeSpec(**{"from": f"in_{port}.y", "to": f"dut.{port}"}))
+    res = Resolved(spec=GraphSpec(dt=dt, nodes=nodes, edges=edges), file="<test>")
+    res.edge_where = [("<test>", None)] * len(edges)
+    return build(res)
+
+
+def run_block(type_name: str, params: dict | None = None, inputs: dict | None = None,
+              steps: int = 1, lanes: int = 1, dt: float = 1e-3, seed: int = 0,
+              mode: str = "compiled") -> dict[str, np.ndarray]:
+    graph = block_graph(type_name, params, inputs, lanes, dt)
+    sim = Simulator(graph, mode=mode, record=["dut.*"])
+    sim.reset(seed)
+    res = sim.run(steps * dt)
+    return {k.split(".", 1)[1]: v for k, v in res.traces.items()}
