@@ -8,8 +8,8 @@ algebraic loops through feedthrough ports, printed as the chain of ports.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 import typing
+from dataclasses import dataclass, field
 from typing import Any
 
 import networkx as nx
@@ -124,6 +124,9 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
     g = res.spec
     where = res.node_where.get(nid, (res.file, None))
     types = registry()
+    if spec.type is None:
+        out.add(where, f"node '{nid}': missing 'type' (one of `blocks list`)")
+        return None
     cls = types.get(spec.type)
     if cls is None:
         out.add(where, f"node '{nid}': unknown block type '{spec.type}'"
@@ -278,7 +281,8 @@ def build(res: Resolved) -> Graph:
             continue
         steps = delay / dt
         if abs(steps - round(steps)) > DELAY_TOLERANCE:
-            out.add(where_edge_key(res, i, "delay"), f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
+            out.add(where_edge_key(res, i, "delay"),
+                    f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
                            f"control steps (dt = {dt * 1e3:g} ms)")
             continue
         lane_src = _lane_map(edge, snode, sport, dnode, dport, g.maps,
@@ -328,8 +332,8 @@ def _order(nodes: dict[str, NodeInst], edges: list[EdgeInst], res: Resolved,
         if len(component) == 1 and not direct.has_edge(*(2 * tuple(component))):
             continue
         cycle = nx.find_cycle(direct.subgraph(component))
-        chain = " -> ".join(f"{direct.edges[a, b]['edge'].src}.{direct.edges[a, b]['edge'].src_port}"
-                            f" -> {b}.{direct.edges[a, b]['edge'].dst_port}" for a, b in cycle)
+        links = [direct.edges[a, b]["edge"] for a, b in cycle]
+        chain = " -> ".join(f"{e.src}.{e.src_port} -> {e.dst}.{e.dst_port}" for e in links)
         first = direct.edges[cycle[0]]["edge"]
         out.add(first.where, f"algebraic loop through feedthrough ports: {chain}; add a "
                              "'delay:' on one edge or a stateful block")

@@ -226,7 +226,7 @@ def _find_edge(edges: list[EdgeSpec], ref: str | None) -> int | None:
 
 
 def apply_sets(res: Resolved, sets: list[str]) -> None:
-    """``--set`` overrides: ``node.param=V``, ``edge_name.weight=V`` (or ``.delay``), ``const=V``."""
+    """``--set`` overrides: ``node.param=V``, ``edge_name.weight=V`` (or .delay), ``const=V``."""
     spec = res.spec
     problems = []
     for item in sets:

@@ -24,7 +24,8 @@ class _Strict(BaseModel):
 class NodeSpec(_Strict):
     """One block instance."""
 
-    type: str = Field(description="registered block type, see `blocks list`")
+    type: str | None = Field(None, description="registered block type, see `blocks list`; "
+                                               "may be left out when overriding a base node")
     lanes: str | int = Field(1, description="a lane set name (e.g. legs) or a lane count")
     params: dict[str, ParamValue] = Field(default_factory=dict,
                                           description="parameter values; '$name' uses a constant")

@@ -81,7 +81,8 @@ def _check_events(text: str, name: str) -> None:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = mark.line + 1 if mark else None
-        raise GraphError([Problem(name, line, f"not valid YAML: {getattr(exc, 'problem', exc)}")])
+        problem = getattr(exc, "problem", exc)
+        raise GraphError([Problem(name, line, f"not valid YAML: {problem}")]) from None
 
 
 def load_yaml(path: str | Path) -> LineDict:

@@ -182,7 +182,7 @@ class HipOutput(Block):
 
 @register
 class KneeOutput(Block):
-    """Knee joint output, eq. 5.13: theta_k' = -(alpha_k Psi_td - gamma_k Psi_lo) + repellers + zeta.
+    """Knee joint output, eq. 5.13: theta_k' = -(alpha_k Psi_td - gamma_k Psi_lo) + rep. + zeta.
 
     Repellers g (theta - Theta_lim) exp(-(theta - Theta_lim)^2 / 2 sigma^2) at both limits push
     the command away from them; the command is clipped to [lo, hi] as well, since a repeller

@@ -45,7 +45,7 @@ def stepping_sequence(t, contact, out: Path, window=None, title="Stepping sequen
     fig, ax = plt.subplots(figsize=(10, 2.4))
     sel = np.ones(len(t), bool) if window is None else (t >= window[0]) & (t <= window[1])
     tt = t[sel]
-    for row, leg in enumerate(LEGS):
+    for row in range(len(LEGS)):
         c = contact[sel, row].astype(np.int8)
         starts = np.where(np.diff(np.r_[0, c]) == 1)[0]
         ends = np.where(np.diff(np.r_[c, 0]) == -1)[0]
@@ -128,6 +128,10 @@ def cpg_phase(tr: dict, out: Path, window) -> list[Path] | None:
     return _save(fig, out, "cpg_phase")
 
 
+def _num(value) -> str:
+    return "n/a" if value is None else f"{value:.3f}"
+
+
 def _fmt(mean, sd) -> str:
     return "n/a" if mean is None else f"{mean:.3f} ± {sd:.3f}"
 
@@ -175,8 +179,8 @@ def write_report(run_dir: Path, tr: dict, metrics: dict, run: dict) -> None:
              f"- distance {metrics['distance_m']:.3f} m, speed {metrics['speed_mps']:.3f} m/s",
              f"- gait: **{metrics.get('gait')}**; phase lags (cycles) "
              + ", ".join(f"{k} {v:.2f}" for k, v in lag.items()),
-             f"- reward {metrics.get('reward') if metrics.get('reward') is None else round(metrics['reward'], 3)}"
-             f" (analysis window {w[0]:.1f}-{w[1]:.1f} s)", ""]
+             f"- reward {_num(metrics.get('reward'))} "
+             f"(analysis window {w[0]:.1f}-{w[1]:.1f} s)", ""]
     if metrics.get("analysis_error"):
         lines += [f"Analysis: {metrics['analysis_error']}", ""]
     lines += ["| param | limb | this run | thesis A (Table 7.2) |", "|---|---|---|---|"]

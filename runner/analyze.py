@@ -5,11 +5,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from blocks.atomic import write_json, write_text
 from oncilla_blocks.analysis import LEGS, Settings
 from oncilla_blocks.report import write_report
 from oncilla_blocks.runfolder import compute_metrics, load_traces
-
-from blocks.atomic import write_json, write_text
 
 
 def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None = None) -> dict:
@@ -39,8 +38,11 @@ def compare_rows(run_dirs: list[Path]) -> tuple[list[str], list[list[str]]]:
     rows = [["status"] + [m["status"] for m in metrics],
             ["gait"] + [str(m.get("gait")) for m in metrics]]
     rows += [leg_row("T_sw", leg) for leg in LEGS] + [leg_row("T_st", leg) for leg in LEGS]
-    rows += [[f"β {leg}"] + [f"{(m.get('legs') or {}).get(leg, {}).get('duty_factor', float('nan')):.3f}"
-                             for m in metrics] for leg in LEGS]
+    def duty(m: dict, leg: str) -> str:
+        s = (m.get("legs") or {}).get(leg)
+        return f"{s['duty_factor']:.3f}" if s else "n/a"
+
+    rows += [[f"β {leg}"] + [duty(m, leg) for m in metrics] for leg in LEGS]
     for key in ("disp", "harm", "stab", "reward", "speed_mps"):
         rows.append([key] + ["n/a" if m.get(key) is None else f"{m[key]:.3f}" for m in metrics])
     return header, rows

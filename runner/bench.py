@@ -79,7 +79,8 @@ def bench(args) -> int:
             mujoco.mj_step(m, d)
         raw = (time.perf_counter() - t0) / steps
         print(f"plant: mj_step {raw * 1e6:.1f} us -> {1 / raw:,.0f} steps/s, "
-              f"real-time factor {m.opt.timestep / raw:.0f}x (timestep {m.opt.timestep * 1e3:g} ms)")
+              f"real-time factor {m.opt.timestep / raw:.0f}x "
+              f"(timestep {m.opt.timestep * 1e3:g} ms)")
         return 0
     if args.graph:
         from blocks import load

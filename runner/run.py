@@ -18,12 +18,11 @@ from pathlib import Path
 import numpy as np
 
 from blocks import Simulator, build, resolve
+from blocks.atomic import write_json, write_npz, write_text
 from blocks.disturb import add_delay, add_noise
 from blocks.loader import resolved_yaml
 from blocks.plan import unmatched_patterns
 from blocks.spec import parse_duration
-
-from blocks.atomic import write_json, write_npz, write_text
 
 
 @dataclass

@@ -1,0 +1,84 @@
+"""The `blocks` command end to end: run folders, diagrams, listing, analysis, comparison."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from runner.cli import main
+
+
+def test_run_writes_the_run_folder(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", "graphs/demo/oscillator.yaml", "--duration", "1", "--seed", "3",
+                 "--out", str(out)]) == 0
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "completed" and run["seed"] == 3 and run["dt"] == 0.001
+    assert {"git_revision", "graph_sha256", "wall_s", "versions"} <= set(run)
+    with np.load(out / "traces.npz") as tr:
+        assert tr["position.y"].shape == (1000,) and tr["t"][-1] == pytest.approx(0.999)
+    assert "nodes:" in (out / "graph.resolved.yaml").read_text()
+
+
+def test_record_pattern_that_matches_nothing_is_a_user_error(tmp_path, capsys):
+    code = main(["run", "graphs/demo/oscillator.yaml", "--record", "nope.*",
+                 "--out", str(tmp_path / "r")])
+    assert code == 2
+    assert "pattern 'nope.*' matches no signal" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("suffix", [".png", ".svg", ".dot", ".mmd"])
+def test_visualize_writes_each_format(tmp_path, suffix):
+    out = tmp_path / f"reflex{suffix}"
+    assert main(["visualize", "graphs/reflex.yaml", "-o", str(out)]) == 0
+    data = out.read_bytes()
+    assert len(data) > 500
+    if suffix == ".dot":
+        assert b"style=dashed" in data and b"cluster_motoneuron" in data
+    if suffix == ".png":
+        assert data[:4] == b"\x89PNG"
+
+
+def test_list_shows_ports_and_params(capsys):
+    assert main(["list", "motoneuron"]) == 0
+    out = capsys.readouterr().out
+    assert "exc" in out and "synapse" in out and "param tau" in out
+
+
+def test_reflex_run_folder_meets_the_contract(tmp_path):
+    """A short closed loop on the real plant: it walks forward and the folder is complete."""
+    out = tmp_path / "reflex"
+    assert main(["run", "graphs/reflex.yaml", "--duration", "6", "--out", str(out),
+                 "--record", "*.psi"]) == 0
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["status"] == "completed" and m["fall_time_s"] is None
+    assert m["distance_m"] > 0.3 and m["speed_mps"] > 0.05
+    assert set(m["legs"]) == {"FL", "FR", "HL", "HR"}
+    for leg in m["legs"].values():
+        assert {"T_st_mean_s", "T_st_sd_s", "T_sw_mean_s", "T_sw_sd_s", "duty_factor",
+                "stride_s", "n_cycles"} <= set(leg)
+    assert set(m["phase_lag"]) == {"FL-FR", "FL-HL", "FL-HR"}
+    assert {"gait", "disp", "stab", "harm", "reward", "settings"} <= set(m)
+    with np.load(out / "traces.npz") as tr:
+        for name, width in (("trunk_pos", 3), ("trunk_rpy", 3), ("trunk_acc", 3),
+                            ("trunk_gyro", 3), ("foot_force", 4), ("contact", 4),
+                            ("hip", 4), ("knee", 4), ("stance.psi", 4)):
+            assert tr[name].shape == (6000, width), name
+    for name in ("report.md", "report.html", "figures/stepping_sequence.png",
+                 "figures/stepping_sequence.svg", "figures/body_attitude.png"):
+        assert (out / name).exists(), name
+    assert main(["analyze", str(out), "--window", "2:6"]) == 0
+    again = json.loads((out / "metrics.json").read_text())
+    assert again["details"]["window_s"][0] == pytest.approx(2.0)
+    assert main(["compare", str(out), str(out), "--thesis", "7.2A", "-o",
+                 str(tmp_path / "cmp.md")]) == 0
+    table = (tmp_path / "cmp.md").read_text()
+    assert "0.597 ± 0.023" in table and "T_st HL" in table
+
+
+def test_bench_prints_both_modes(capsys):
+    assert main(["bench", "--steps", "500"]) == 0
+    out = capsys.readouterr().out
+    assert "interpreted" in out and "compiled" in out and "speed-up" in out
