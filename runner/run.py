@@ -20,7 +20,7 @@ import numpy as np
 from blocks import Simulator, build, resolve
 from blocks.atomic import write_json, write_npz, write_text
 from blocks.disturb import add_delay, add_noise
-from blocks.loader import resolved_yaml
+from blocks.loader import apply_sets, resolved_yaml
 from blocks.plan import unmatched_patterns
 from blocks.spec import parse_duration
 
@@ -49,14 +49,14 @@ def _git_revision() -> str | None:
 
 
 def prepare(opts: RunOptions):
-    """Resolve, disturb and build: the graph exactly as it will run."""
-    sets = list(opts.sets)
-    res = resolve(opts.graph, sets)
+    """Resolve, disturb, then apply --set (so it reaches the inserted noise nodes too)."""
+    res = resolve(opts.graph)
     if opts.terrain:
         _set_on_boundaries(res, "terrain", opts.terrain)
     add_noise(res, opts.noise)
     if parse_duration(opts.sensor_delay) > 0:
         add_delay(res, opts.sensor_delay)
+    apply_sets(res, list(opts.sets))
     return res, build(res)
 
 
