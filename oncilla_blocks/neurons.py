@@ -13,9 +13,9 @@ from blocks import Block, Port, register
 
 ACTIVITY = Port(unit="1", range=(0.0, 1.0))
 RATE = Port(unit="deg/s", range=(-500.0, 500.0))
-DEG_PORT = Port(unit="deg", range=(-30.0, 30.0))
-KNEE_PORT = Port(unit="deg", range=(60.0, 90.0))
-FORCE_PORT = Port(unit="N", range=(0.0, 40.0))
+DEG_PORT = Port(unit="deg", range=(-20.0, 20.0))
+KNEE_PORT = Port(unit="deg", range=(60.0, 100.0))
+FORCE_PORT = Port(unit="N", range=(0.0, 30.0))
 EXP_CAP = 700.0  # math.exp overflows past ~709; a saturated logistic is 0 or 1 anyway
 
 
@@ -138,7 +138,7 @@ class VestibulospinalReflex(Block):
         rate: float = Field(100.0, ge=0.0, description="lambda_VR [deg/s]")
         sign: float = Field(1.0, ge=-1.0, le=1.0, description="+1 fore, -1 hind")
 
-    inputs = {"knee": KNEE_PORT, "pitch": Port(unit="deg", range=(-20.0, 20.0)),
+    inputs = {"knee": KNEE_PORT, "pitch": Port(unit="deg", range=(-10.0, 10.0)),
               "stance": Port(unit="1", range=(0.0, 1.0), doc="1 in stance (mu_GC)")}
     outputs = {"knee_rate": RATE}
 

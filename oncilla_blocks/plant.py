@@ -21,8 +21,9 @@ from .terrain import TerrainParams, build_spec
 LEGS = ("FL", "FR", "HL", "HR")
 DEG = 180.0 / math.pi
 
-# Nominal ranges are the operating ranges of a walk; "5 % noise" is 5 % of these widths:
-# 2 N on forces, 3 deg on the hip, 1.5 deg on the knee, 2 deg on pitch and roll.
+# Nominal ranges are the operating ranges of a walk, and "5 % noise" is 5 % of these widths:
+# 1.5 N on forces (stance peaks ~30 N), 2 deg on the hip (it sweeps about +20..-15 deg),
+# 2 deg on the knee (65..95 deg), 1 deg on pitch and roll.
 
 
 class PlantParams(TerrainParams):
@@ -35,12 +36,27 @@ class PlantParams(TerrainParams):
     min_height: float = Field(0.09, ge=0.0, description="fall: trunk centre below this [m]")
     max_tilt_deg: float = Field(40.0, gt=0.0, description="fall: |roll| or |pitch| past this")
     trunk_mass: float = Field(3.7, gt=0.5, le=20.0, description="trunk mass [kg]")
+    spring_stiffness: float = Field(460.0, gt=0.0, description="pantograph spring [N/m]")
+    # 10 N, below a standing leg's share of the weight (12.5 N): legs sag ~5 mm at rest, so a
+    # swing leg that overshoots AEP still reaches the ground (13 N left it hanging under delay)
+    spring_preload: float = Field(10.0, ge=0.0, description="spring force at the knee stop [N]")
+    servo_tau: float = Field(0.0, ge=0.0, le=0.5,
+                             description="servo bandwidth: first-order lag of the position "
+                                         "targets [s] (0 = ideal servo)")
     replay_hz: float = Field(30.0, ge=0.0, le=1000.0,
                              description="rate of the pose log used for replay videos")
 
 
+STOP_LENGTH = 2 * 0.1 * math.cos(math.radians(65.0 / 2))  # hip-to-foot at the knee stop [m]
+
+
 def build_model(p: PlantParams) -> mujoco.MjModel:
     spec = build_spec(p)
+    for tendon in spec.tendons:
+        if tendon.name.startswith("pantograph_"):
+            tendon.stiffness[0] = p.spring_stiffness
+            rest = STOP_LENGTH + p.spring_preload / p.spring_stiffness
+            tendon.springlength[:] = (rest, rest)
     for body in spec.bodies:
         if body.name == "trunk":
             for geom in body.geoms:
@@ -58,12 +74,12 @@ class OncillaPlant(BoundaryBlock):
     kind = "plant"
     Params = PlantParams
     outputs = {
-        "foot_force": Port(unit="N", range=(0.0, 40.0), lanes=4, doc="foot pad touch (GRF)"),
-        "dorsum_force": Port(unit="N", range=(0.0, 40.0), lanes=4, doc="dorsum paw touch"),
-        "hip": Port(unit="deg", range=(-30.0, 30.0), lanes=4, doc="leg-axis angle, + forward"),
-        "knee": Port(unit="deg", range=(60.0, 90.0), lanes=4, doc="knee flexion, + shorter"),
-        "pitch": Port(unit="deg", range=(-20.0, 20.0), lanes=1, doc="body pitch, + nose up"),
-        "roll": Port(unit="deg", range=(-20.0, 20.0), lanes=1, doc="body roll, + left up"),
+        "foot_force": Port(unit="N", range=(0.0, 30.0), lanes=4, doc="foot pad touch (GRF)"),
+        "dorsum_force": Port(unit="N", range=(0.0, 30.0), lanes=4, doc="dorsum paw touch"),
+        "hip": Port(unit="deg", range=(-20.0, 20.0), lanes=4, doc="leg-axis angle, + forward"),
+        "knee": Port(unit="deg", range=(60.0, 100.0), lanes=4, doc="knee flexion, + shorter"),
+        "pitch": Port(unit="deg", range=(-10.0, 10.0), lanes=1, doc="body pitch, + nose up"),
+        "roll": Port(unit="deg", range=(-10.0, 10.0), lanes=1, doc="body roll, + left up"),
         "acc": Port(unit="m/s^2", range=(-30.0, 30.0), lanes=3, doc="accelerometer"),
         "gyro": Port(unit="deg/s", range=(-500.0, 500.0), lanes=3, doc="gyroscope"),
         "yaw": Port(unit="deg", range=(-180.0, 180.0), lanes=1, private=True),
@@ -71,8 +87,8 @@ class OncillaPlant(BoundaryBlock):
         "trunk_vel": Port(unit="m/s", range=(-2.0, 2.0), lanes=3, private=True),
     }
     inputs = {
-        "hip_cmd": Port(unit="deg", range=(-30.0, 30.0), lanes=4, doc="leg-axis target"),
-        "knee_cmd": Port(unit="deg", range=(60.0, 90.0), lanes=4, doc="knee flexion target"),
+        "hip_cmd": Port(unit="deg", range=(-20.0, 20.0), lanes=4, doc="leg-axis target"),
+        "knee_cmd": Port(unit="deg", range=(60.0, 100.0), lanes=4, doc="knee flexion target"),
     }
 
     def __init__(self, params: PlantParams, lanes: int, dt: float):
@@ -103,6 +119,9 @@ class OncillaPlant(BoundaryBlock):
         self._hip_act = np.array([act[f"hip_{leg}"] for leg in LEGS])
         self._knee_act = np.array([act[f"knee_{leg}"] for leg in LEGS])
         self._ctrl_idx = np.r_[self._hip_act, self._knee_act]
+        # a servo follows its target through its own bandwidth, not at the control rate
+        self._lag = 1.0 - math.exp(-dt / params.servo_tau) if params.servo_tau > 0 else 1.0
+        self._target = np.zeros(len(self._ctrl_idx))
         self.status_time = None
 
     # -- state -------------------------------------------------------------------------------
@@ -119,6 +138,7 @@ class OncillaPlant(BoundaryBlock):
             d.qpos[m.jnt_qposadr[jk.id]] = math.radians(knee)
         d.ctrl[self._hip_act] = np.radians(hip_deg)
         d.ctrl[self._knee_act] = np.radians(knee_deg)
+        self._target = d.ctrl[self._ctrl_idx].copy()
         mujoco.mj_forward(m, d)
 
     def reset(self, seed: int) -> None:
@@ -143,7 +163,8 @@ class OncillaPlant(BoundaryBlock):
 
     def advance(self) -> str:
         m, d = self.model, self.data
-        d.ctrl[self._ctrl_idx] = np.radians(self.in_buffer)
+        self._target += self._lag * (np.radians(self.in_buffer) - self._target)
+        d.ctrl[self._ctrl_idx] = self._target
         for _ in range(self.params.substeps):
             mujoco.mj_step(m, d)
         self._steps += 1

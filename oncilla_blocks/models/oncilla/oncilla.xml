@@ -31,9 +31,10 @@
       <position kp="46" forcerange="0 6" ctrlrange="0.9599 2.618"/>
     </default>
     <default class="pantograph">
-      <!-- the passive leg spring on hip-to-foot length: 460 N/m, 13 N preload at the stop
-           (rest length 0.168 m + 13/460 m), strongly damped -->
-      <tendon stiffness="460" springlength="0.1963" damping="60" limited="false"/>
+      <!-- the passive leg spring on hip-to-foot length: 460 N/m, 10 N preload at the stop
+           (rest length 0.1687 m + 10/460 m), strongly damped. The plant block sets
+           stiffness and preload from its parameters. -->
+      <tendon stiffness="460" springlength="0.1904" damping="60" limited="false"/>
     </default>
     <default class="hipgeom">
       <geom type="cylinder" size="0.02 0.015" euler="90 0 0" mass="0.03" contype="0"
