@@ -13,7 +13,9 @@ nodes:
   hold_knee: null
   # sensory interneurons, eqs 5.1-5.5 (Table 7.1 thresholds)
   mu_gc:   {type: interneuron.force, lanes: legs, params: {threshold: 1.0, slope: $b_force}}
-  mu_load: {type: interneuron.force, lanes: legs, params: {threshold: 8.0, slope: $b_force}}
+  # slope 1/N on load (as the scratch study): unloading is a slow ramp, and a soft logistic
+  # averages sensor noise instead of flipping on it (sd of T_st under noise 0.035 -> 0.025 s)
+  mu_load: {type: interneuron.force, lanes: legs, params: {threshold: 8.0, slope: 1.0}}
   mu_dc:   {type: interneuron.force, lanes: legs, params: {threshold: 10.0, slope: $b_force}}
   mu_aep:  {type: interneuron.angle, lanes: legs,
             params: {threshold: {fore: 8.0, hind: 10.0}, slope: $b_angle}}
