@@ -29,18 +29,18 @@ nodes:
   liftoff:   {type: motoneuron, lanes: legs, params: {exc0: $in_swing}}
   # direct actions, eqs 5.6-5.8
   stumbling: {type: reflex.stumbling, lanes: legs,
-              # Table 7.1 hip targets; the knee target re-tuned to our knee angle convention
-              # (flexion from straight, 65 at the stop): 95, at the knee's upper repeller
-              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 95.0}}
+              # Table 7.1 hip targets; the knee target re-tuned to our knee convention (flexion
+              # from straight, 65 at the stop): 110, past the normal step's limit (kmax)
+              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 110.0}}
   vestibular: {type: reflex.vestibulospinal, lanes: legs, params: {sign: {fore: 1, hind: -1}}}
   # joint outputs, eqs 5.12-5.13 (Table 7.1 rates)
   hip:  {type: joint.hip, lanes: legs, params: {alpha: 45, gamma: 400, theta0: $hip0}}
-  # knee limits are ours (the thesis gives none): the repeller at kmax bounds the liftoff
-  # and stumbling flexion, the clip just above it holds it (a command that gets past a
-  # repeller is pushed further away). 95 lifts the foot ~3.5 cm; 75 (a 1 cm lift) made
-  # steps scuff and the gait irregular on our plant
+  # knee limits are ours (the thesis gives none): the repeller at kmax bounds a normal step's
+  # flexion (95 lifts the foot ~3.5 cm; 75, a 1 cm lift, scuffed and made the gait
+  # irregular; 85 made it irregular under noise), the stumbling reflex may push past it up
+  # to the clip at hi
   knee: {type: joint.knee, lanes: legs,
-         params: {alpha: 300, gamma: 500, theta0: $knee0, kmin: 60, kmax: 95, hi: 97}}
+         params: {alpha: 300, gamma: 500, theta0: $knee0, kmin: 60, kmax: 95, hi: 112}}
 edges:
   - {from: plant.foot_force, to: mu_gc.u}
   - {from: plant.foot_force, to: mu_load.u}

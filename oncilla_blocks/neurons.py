@@ -185,8 +185,9 @@ class KneeOutput(Block):
     """Knee joint output, eq. 5.13: theta_k' = -(alpha_k Psi_td - gamma_k Psi_lo) + rep. + zeta.
 
     Repellers g (theta - Theta_lim) exp(-(theta - Theta_lim)^2 / 2 sigma^2) at both limits push
-    the command away from them; the command is clipped to [lo, hi] as well, since a repeller
-    only holds while g sigma exp(-1/2) exceeds the motoneuron rates.
+    the command away from them, each on the inside of its limit only (eq. 5.13 leaves the
+    outside unspecified; there it would push further out). The command is clipped to [lo, hi]
+    as well, since a repeller only holds while g sigma exp(-1/2) exceeds the motoneuron rates.
     """
 
     type_name = "joint.knee"
@@ -215,8 +216,10 @@ class KneeOutput(Block):
     @staticmethod
     def update(theta, touchdown, liftoff, zeta, alpha, gamma, kmin, kmax, g_lim, sigma, lo, hi,
                dt):
-        dmax = theta - kmax
-        dmin = theta - kmin
+        # each repeller acts on the inside of its limit only: a command the stumbling
+        # reflex pushes past kmax is not pushed further away, and touchdown can bring it back
+        dmax = min(0.0, theta - kmax)
+        dmin = max(0.0, theta - kmin)
         s2 = 2.0 * sigma * sigma
         rate = (-(alpha * touchdown - gamma * liftoff)
                 + g_lim * dmax * math.exp(-dmax * dmax / s2)
