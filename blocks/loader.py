@@ -7,8 +7,9 @@ Merge rules for a file that ``extends:`` a base:
 * ``nodes``: a new id adds a node; an existing id merges into it (``type``/``lanes`` replaced,
   ``params`` merged key by key); ``id: null`` removes the node and every edge touching it.
 * ``remove_edges``: drops base edges, named by ``name`` or as ``'a.x -> b.y'``.
-* ``edges``: an edge whose ``name`` or ``from``/``to`` pair matches a base edge replaces it;
-  any other edge is added.
+* ``edges``: a named edge replaces the base edge of that name; an unnamed one replaces the
+  base edge with the same ``from``/``to``; any other edge is added (so two edges of one file
+  may share a from/to pair, e.g. through different lane maps).
 """
 
 from __future__ import annotations
@@ -196,11 +197,15 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
         del base.edges[idx]
         del res.edge_where[idx]
         del res.edge_key_lines[idx]
+    inherited = base.edges[:]  # only the base's own edges can be replaced, never siblings
     for i, edge in enumerate(spec.edges):
         where = (file, _where_of(raw, "edges", i))
-        idx = _find_edge(base.edges, edge.name) if edge.name else None
-        if idx is None:
-            idx = _find_edge(base.edges, edge_key(edge))
+        if edge.name:
+            idx = _find_edge(inherited, edge.name)
+        else:
+            idx = _find_edge(inherited, edge_key(edge))
+        if idx is not None:
+            idx = base.edges.index(inherited[idx])
         if idx is None:
             base.edges.append(edge)
             res.edge_where.append(where)

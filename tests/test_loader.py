@@ -97,3 +97,17 @@ def test_json_schema_describes_nodes_and_edges(tmp_path):
                                            ("250us", 0.00025)])
 def test_parse_duration(text, seconds):
     assert parse_duration(text) == pytest.approx(seconds)
+
+
+def test_sibling_edges_with_one_pair_and_two_maps_both_survive(graph_file):
+    """A derived file may add two edges between the same ports through different maps."""
+    graph_file({k: v for k, v in BASE.items() if k != "edges"} | {"edges": BASE["edges"][:1]},
+               "base.yaml")
+    child = graph_file({"extends": "base.yaml", "maps": {"same": {"FL": "FL", "FR": "FR",
+                                                                  "HL": "HL", "HR": "HR"}},
+                        "edges": [{"from": "g.y", "to": "s.u", "map": "contralateral",
+                                   "name": "a"},
+                                  {"from": "g.y", "to": "s.u", "map": "same", "name": "b"}]},
+                       "child.yaml")
+    g = load(child)
+    assert [e.name for e in g.edges if e.dst == "s"] == ["a", "b"]
