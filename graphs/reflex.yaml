@@ -33,8 +33,10 @@ nodes:
               # from straight, 65 at the stop): 110, past the normal step's limit (kmax)
               params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 110.0}}
   vestibular: {type: reflex.vestibulospinal, lanes: legs, params: {sign: {fore: 1, hind: -1}}}
-  # joint outputs, eqs 5.12-5.13 (Table 7.1 rates)
-  hip:  {type: joint.hip, lanes: legs, params: {alpha: 45, gamma: 400, theta0: $hip0}}
+  # joint outputs, eqs 5.12-5.13 (Table 7.1 rates, but gamma_h re-tuned 400 -> 300 deg/s:
+  # a slower swing overshoots AEP less under the 12 ms delay; sd of T_st under noise plus
+  # delay fell from 0.05 to 0.025 s, at 5 % less speed)
+  hip:  {type: joint.hip, lanes: legs, params: {alpha: 45, gamma: 300, theta0: $hip0}}
   # knee limits are ours (the thesis gives none): the repeller at kmax bounds a normal step's
   # flexion (95 lifts the foot ~3.5 cm; 75, a 1 cm lift, scuffed and made the gait
   # irregular; 85 made it irregular under noise), the stumbling reflex may push past it up

@@ -130,6 +130,15 @@ def _cmd_bench(args) -> int:
     return bench(args)
 
 
+def _cmd_experiment(args) -> int:
+    from .experiments import run_all
+
+    seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
+    run_all(Path(args.out), duration=args.duration, seeds=seeds, workers=args.workers)
+    print(Path(args.out, "summary.md").read_text())
+    return 0
+
+
 def _cmd_render(args) -> int:
     from oncilla_blocks.render import render_run
 
@@ -198,6 +207,14 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plant", action="store_true", help="the raw plant alone")
     s.add_argument("--steps", type=int, default=20000)
     s.set_defaults(fn=_cmd_bench)
+
+    s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
+    s.add_argument("name", choices=("reflex",))
+    s.add_argument("--out", default="runs/experiments/reflex")
+    s.add_argument("--duration", type=float, default=60.0, help="flat-ground runs (s)")
+    s.add_argument("--seeds", help="comma-separated noise seeds (default 0,1,2,3,4)")
+    s.add_argument("--workers", type=int, default=2)
+    s.set_defaults(fn=_cmd_experiment)
 
     s = sub.add_parser("render", help="replay a run folder offscreen into a video")
     s.add_argument("run_dir")
