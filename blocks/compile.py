@@ -30,6 +30,8 @@ def _safe(text: str) -> str:
 
 
 def _literal(value) -> str:
+    if isinstance(value, tuple | list):  # a table parameter: a tuple literal
+        return "(" + ", ".join(_literal(v) for v in value) + ",)"
     value = float(value)
     if math.isinf(value):
         return "math.inf" if value > 0 else "(-math.inf)"

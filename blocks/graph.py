@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import typing
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import networkx as nx
@@ -116,6 +117,13 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
     return [_constant(value, constants, where, what, out)] * len(labels)
 
 
+def _relative_path(value: Any, where: Where) -> Any:
+    """A string parameter starting with './' names a file beside the graph file that set it."""
+    if isinstance(value, str) and value.startswith("./") and where[0] not in ("--set", ""):
+        return str(Path(where[0]).resolve().parent / value[2:])
+    return value
+
+
 def _takes_list(field_info) -> bool:
     return typing.get_origin(field_info.annotation) is list
 
@@ -151,11 +159,14 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
             out.add(pwhere, f"node '{nid}' ({spec.type}): unknown param '{pname}'"
                             f"{suggest(pname, fields)}; it takes {sorted(fields) or 'none'}")
             continue
-        if _takes_list(fields[pname]):  # a list-valued parameter is one value for every lane
+        if _takes_list(fields[pname]) and not isinstance(value, dict):
+            # a list-valued parameter given as a list is one value for every lane
             value = _constant(value, g.constants, pwhere, f"node '{nid}' param '{pname}'", out)
             lanes = [value] * len(labels)
         else:
             lanes = _lane_values(nid, pname, value, labels, g.groups, g.constants, pwhere, out)
+        if lanes is not None:
+            lanes = [_relative_path(v, pwhere) for v in lanes]
         if lanes is not None:
             per_param[pname] = lanes
     params = []

@@ -15,7 +15,7 @@ import inspect
 import textwrap
 from functools import cache
 
-ALLOWED_GLOBALS = {"math", "min", "max", "abs", "float"}
+ALLOWED_GLOBALS = {"math", "min", "max", "abs", "float", "int"}
 
 
 class KernelError(TypeError):

@@ -71,11 +71,11 @@ edges:
   - {from: plant.pitch, to: vestibular.pitch}
   - {from: mu_gc.mu, to: vestibular.stance}
   # joint outputs and commands
-  - {from: stance.psi, to: hip.stance}
-  - {from: swing.psi, to: hip.swing}
+  - {from: stance.psi, to: hip.stance, name: drive_stance}
+  - {from: swing.psi, to: hip.swing, name: drive_swing}
   - {from: stumbling.hip_rate, to: hip.zeta}
-  - {from: touchdown.psi, to: knee.touchdown}
-  - {from: liftoff.psi, to: knee.liftoff}
+  - {from: touchdown.psi, to: knee.touchdown, name: drive_touchdown}
+  - {from: liftoff.psi, to: knee.liftoff, name: drive_liftoff}
   - {from: vestibular.knee_rate, to: knee.zeta}
   - {from: stumbling.knee_rate, to: knee.zeta}
   - {from: hip.cmd, to: plant.hip_cmd}

@@ -1,3 +1,3 @@
 """Entry point of the ``blocks.types`` group: importing the modules registers their blocks."""
 
-from . import neurons, plant  # noqa: F401
+from . import hybrid, neurons, plant  # noqa: F401

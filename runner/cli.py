@@ -139,6 +139,35 @@ def _cmd_experiment(args) -> int:
     return 0
 
 
+def _cmd_learn_predictor(args) -> int:
+    from blocks.atomic import write_json
+    from oncilla_blocks.cpg_analysis import THESIS_OMEGA, learn
+    from oncilla_blocks.runfolder import load_traces
+
+    data = learn(load_traces(args.run_dir), start=args.start, bins=args.bins,
+                 smooth=args.smooth, margin=args.margin)
+    data["source_run"] = str(args.run_dir)
+    write_json(args.output, data)
+    print(f"wrote {args.output} ({args.bins} bins, smoothing {args.smooth})")
+    print("leg  step period (s)  omega (rad/s, x{:g})  thesis omega (Table 7.4)".format(
+        args.margin))
+    for (leg, omega), thesis in zip(data["omega_rad_s"].items(), THESIS_OMEGA, strict=True):
+        print(f"{leg}   {data['step_period_s'][leg]:.3f}            {omega:.3f}"
+              f"                {thesis:.3f}")
+    print("in-sample correlation of the map with the reflex motoneurons:")
+    for leg, per in data["in_sample_correlation"].items():
+        print(f"  {leg}: " + ", ".join(f"{m} {v:.3f}" for m, v in per.items()))
+    return 0
+
+
+def _cmd_cpg_report(args) -> int:
+    from oncilla_blocks.cpg_analysis import passive_report
+    from oncilla_blocks.runfolder import load_traces
+
+    print(passive_report(load_traces(args.run_dir), start=args.start), end="")
+    return 0
+
+
 def _cmd_render(args) -> int:
     from oncilla_blocks.render import render_run
 
@@ -215,6 +244,22 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--seeds", help="comma-separated noise seeds (default 0,1,2,3,4)")
     s.add_argument("--workers", type=int, default=2)
     s.set_defaults(fn=_cmd_experiment)
+
+    s = sub.add_parser("learn-predictor", help="learn the CPG's motoneuron map from a "
+                                               "passive run (records cpg.phase, *.psi, mu_gc.mu)")
+    s.add_argument("run_dir")
+    s.add_argument("-o", "--output", required=True)
+    s.add_argument("--start", type=float, default=10.0, help="ignore the run before (s)")
+    s.add_argument("--bins", type=int, default=64)
+    s.add_argument("--smooth", type=int, default=1, help="circular moving average (bins)")
+    s.add_argument("--margin", type=float, default=1.1,
+                   help="omega = margin x 2 pi / step period (default 1.1, FEASIBILITY.md)")
+    s.set_defaults(fn=_cmd_learn_predictor)
+
+    s = sub.add_parser("cpg-report", help="Tables 7.5 and 7.6 from a passive run")
+    s.add_argument("run_dir")
+    s.add_argument("--start", type=float, default=10.0)
+    s.set_defaults(fn=_cmd_cpg_report)
 
     s = sub.add_parser("render", help="replay a run folder offscreen into a video")
     s.add_argument("run_dir")

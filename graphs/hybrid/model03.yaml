@@ -1,0 +1,6 @@
+# Model 3 of Table 7.7: swing, touchdown predicted by the CPG
+extends: base.yaml
+description: hybrid model 3 (swing, touchdown)
+nodes:
+  blend_swing: {params: {share: $share}}
+  blend_touchdown: {params: {share: $share}}

@@ -1,0 +1,7 @@
+# Model 9 of Table 7.7: stance, swing, liftoff predicted by the CPG
+extends: base.yaml
+description: hybrid model 9 (stance, swing, liftoff)
+nodes:
+  blend_stance: {params: {share: $share}}
+  blend_swing: {params: {share: $share}}
+  blend_liftoff: {params: {share: $share}}

@@ -1,0 +1,7 @@
+# Model 10 of Table 7.7: stance, swing, touchdown predicted by the CPG
+extends: base.yaml
+description: hybrid model 10 (stance, swing, touchdown)
+nodes:
+  blend_stance: {params: {share: $share}}
+  blend_swing: {params: {share: $share}}
+  blend_touchdown: {params: {share: $share}}

@@ -1,0 +1,138 @@
+"""Learning the predictor from a passive run, and the hybrid analyses (Tables 7.5, 7.6).
+
+A passive run records ``cpg.phase`` and the four reflex motoneurons ``<mn>.psi`` with
+``mu_gc.mu`` (legs FL, FR, HL, HR as columns). The predictor bins each motoneuron by CPG phase
+(mean per bin), so it reproduces the reflex motoneurons as a function of phase (eq. 5.17).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .analysis import LEGS, AnalysisError
+from .hybrid import MOTONEURONS
+
+TWO_PI = 2.0 * math.pi
+# Table 7.6 and Table 7.5 of the thesis, for side-by-side printing
+THESIS_CORRELATION = {"stance": (0.737, 0.729, 0.751, 0.721), "swing": (0.619, 0.638, 0.676, 0.663),
+                      "touchdown": (0.793, 0.809, 0.816, 0.756),
+                      "liftoff": (0.618, 0.646, 0.667, 0.669)}
+THESIS_PERIOD_RC = ("0.483±0.170", "0.510±0.175", "0.713±0.024", "0.714±0.025")
+THESIS_PERIOD_CPG = ("0.699±0.099", "0.713±0.015", "0.713±0.013", "0.698±0.104")
+THESIS_OMEGA = (3.04 * math.pi, 3.04 * math.pi, 2.86 * math.pi, 2.86 * math.pi)  # Table 7.4
+
+
+def _window(t: np.ndarray, start: float) -> np.ndarray:
+    w = t >= start
+    if w.sum() < 100:
+        raise AnalysisError(f"fewer than 100 samples after {start:g} s")
+    return w
+
+
+def step_periods(mu_gc: np.ndarray, dt: float) -> list[np.ndarray]:
+    """Reflex step-cycle periods per leg: cycles start at the mu_GC 1 -> 0 transition."""
+    out = []
+    for leg in range(mu_gc.shape[1]):
+        c = mu_gc[:, leg] > 0.5
+        starts = np.flatnonzero(c[:-1] & ~c[1:]) + 1
+        out.append(np.diff(starts) * dt)
+    return out
+
+
+def cpg_periods(phase: np.ndarray, dt: float) -> list[np.ndarray]:
+    """CPG periods per leg: the times between wraps of the phase from 2 pi to 0."""
+    out = []
+    for leg in range(phase.shape[1]):
+        wraps = np.flatnonzero(np.diff(phase[:, leg]) < -math.pi) + 1
+        out.append(np.diff(wraps) * dt)
+    return out
+
+
+def bin_by_phase(phase: np.ndarray, signal: np.ndarray, bins: int, smooth: int = 1) -> np.ndarray:
+    """Mean of ``signal`` in each of ``bins`` phase bins; empty bins filled circularly."""
+    idx = (phase / TWO_PI * bins).astype(int) % bins
+    total = np.bincount(idx, weights=signal, minlength=bins)
+    count = np.bincount(idx, minlength=bins)
+    table = np.full(bins, np.nan)
+    table[count > 0] = total[count > 0] / count[count > 0]
+    if np.isnan(table).all():
+        raise AnalysisError("no samples to bin")
+    if np.isnan(table).any():
+        good = np.flatnonzero(~np.isnan(table))
+        table = np.interp(np.arange(bins), good, table[good], period=bins)
+    if smooth > 1:  # circular moving average
+        kernel = np.ones(smooth) / smooth
+        table = np.convolve(np.r_[table[-smooth:], table, table[:smooth]], kernel,
+                            mode="same")[smooth:-smooth]
+    return table
+
+
+def predict(table: np.ndarray, phase: np.ndarray) -> np.ndarray:
+    bins = len(table)
+    return table[(phase / TWO_PI * bins).astype(int) % bins]
+
+
+def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
+          smooth: int = 1, margin: float = 1.1) -> dict:
+    """The predictor file content, with periods, omega estimates and in-sample correlations."""
+    t = traces["t"]
+    for name in ("cpg.phase", "mu_gc.mu", *(f"{m}.psi" for m in MOTONEURONS)):
+        if name not in traces:
+            raise AnalysisError(f"the run did not record '{name}'; record it with --record")
+    dt = float(t[1] - t[0])
+    w = _window(t, start)
+    phase = traces["cpg.phase"][w]
+    legs, omega, corr = {}, {}, {}
+    rc_periods = step_periods(traces["mu_gc.mu"][w], dt)
+    for i, leg in enumerate(LEGS):
+        legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"{m}.psi"][w][:, i], bins,
+                                     smooth).round(5).tolist() for m in MOTONEURONS}
+        periods = rc_periods[i]
+        if len(periods) < 2:
+            raise AnalysisError(f"leg {leg}: fewer than two step cycles after {start:g} s")
+        omega[leg] = margin * TWO_PI / float(periods.mean())
+        corr[leg] = {m: correlation(np.array(legs[leg][m]), phase[:, i],
+                                    traces[f"{m}.psi"][w][:, i]) for m in MOTONEURONS}
+    return {"format": "blocks.predictor/1", "bins": bins, "smooth": smooth,
+            "window_start_s": start, "legs": legs,
+            "omega_rad_s": omega, "omega_margin": margin,
+            "step_period_s": {leg: float(rc_periods[i].mean()) for i, leg in enumerate(LEGS)},
+            "in_sample_correlation": corr}
+
+
+def correlation(table: np.ndarray, phase: np.ndarray, reflex: np.ndarray) -> float:
+    pred = predict(table, phase)
+    if pred.std() == 0 or reflex.std() == 0:
+        return float("nan")
+    return float(np.corrcoef(pred, reflex)[0, 1])
+
+
+def passive_report(traces: dict[str, np.ndarray], start: float = 10.0) -> str:
+    """Tables 7.5 and 7.6 from a passive run that also recorded the predictor's outputs."""
+    t = traces["t"]
+    dt = float(t[1] - t[0])
+    w = _window(t, start)
+    rc = step_periods(traces["mu_gc.mu"][w], dt)
+    cpg = cpg_periods(traces["cpg.phase"][w], dt)
+    lines = ["| period (s) | " + " | ".join(LEGS) + " |", "|---|---|---|---|---|"]
+    lines.append("| reflex step cycle (ours) | " + " | ".join(
+        f"{p.mean():.3f}±{p.std():.3f}" for p in rc) + " |")
+    lines.append("| CPG (ours) | " + " | ".join(f"{p.mean():.3f}±{p.std():.3f}" for p in cpg)
+                 + " |")
+    lines.append("| CPG / reflex | " + " | ".join(f"{c.mean() / r.mean():.3f}"
+                                                 for c, r in zip(cpg, rc, strict=True)) + " |")
+    lines.append("| reflex (thesis 7.5) | " + " | ".join(THESIS_PERIOD_RC) + " |")
+    lines.append("| CPG (thesis 7.5) | " + " | ".join(THESIS_PERIOD_CPG) + " |")
+    lines += ["", "| correlation Ψ_RC vs Ψ_CPG | " + " | ".join(LEGS) + " | thesis 7.6 |",
+              "|---|---|---|---|---|---|"]
+    for m in MOTONEURONS:
+        pred = traces.get(f"predictor.{m}")
+        if pred is None:
+            raise AnalysisError(f"the run did not record 'predictor.{m}'")
+        cells = [f"{np.corrcoef(pred[w][:, i], traces[f'{m}.psi'][w][:, i])[0, 1]:.3f}"
+                 for i in range(len(LEGS))]
+        thesis = ", ".join(f"{v:.3f}" for v in THESIS_CORRELATION[m])
+        lines.append(f"| {m} | " + " | ".join(cells) + f" | {thesis} |")
+    return "\n".join(lines) + "\n"

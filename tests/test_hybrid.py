@@ -1,0 +1,130 @@
+"""The hybrid blocks (thesis eqs 5.14-5.17) against closed forms, and predictor learning."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from helpers import run_block
+from oncilla_blocks.cpg_analysis import bin_by_phase, correlation, cpg_periods, learn
+from oncilla_blocks.hybrid import MOTONEURONS, PhaseOscillator
+
+TWO_PI = 2 * math.pi
+
+
+def _phase(omega: float, sigma: float, grf: float, seconds: float, mode="compiled"):
+    return run_block("cpg.phase", {"omega": omega, "sigma": sigma}, {"grf": grf},
+                     steps=int(seconds * 1000), mode=mode)["phase"]
+
+
+@pytest.mark.parametrize("mode", ["compiled", "interpreted"])
+def test_period_under_constant_load(mode):
+    omega, sigma, n = TWO_PI, 0.35, 10.0
+    phase = _phase(omega, sigma, n, 12.0, mode)
+    period = cpg_periods(phase[:, None], 1e-3)[0].mean()
+    assert period == pytest.approx(TWO_PI / math.sqrt(omega**2 - (sigma * n) ** 2), rel=2e-3)
+
+
+def test_phase_locks_at_the_stable_fixed_point():
+    omega, sigma, n = TWO_PI, 0.4, 20.0
+    phase = _phase(omega, sigma, n, 5.0)
+    assert phase[-1] == pytest.approx(TWO_PI - math.acos(omega / (sigma * n)), abs=1e-3)
+
+
+def test_the_other_root_is_unstable():
+    omega, sigma, n = TWO_PI, 0.4, 20.0
+    unstable = math.acos(omega / (sigma * n))
+    phi = unstable + 1e-3
+    for _ in range(5000):
+        phi = PhaseOscillator.update(phi, n, omega, sigma, 0.0, 1.0, 1e-3)
+    assert abs(phi - unstable) > 0.5
+    assert phi == pytest.approx(TWO_PI - unstable, abs=1e-3)
+
+
+def test_figure_5_7_scenario():
+    """omega 2 pi, sigma 0.4; GRF 0 / 20 / 10 N over 0-2.5 / 2.5-5 / 5-8.5 s."""
+    omega, sigma, dt = TWO_PI, 0.4, 1e-3
+    t = np.arange(int(8.5 / dt)) * dt
+    grf = np.where(t < 2.5, 0.0, np.where(t < 5.0, 20.0, 10.0))
+    phi, out = 0.0, []
+    for k in range(len(t)):
+        out.append(phi)
+        phi = PhaseOscillator.update(phi, grf[k], omega, sigma, 0.0, t[k], dt)
+    out = np.array(out)
+    free = cpg_periods(out[t < 2.5, None], dt)[0]
+    assert free.mean() == pytest.approx(1.0, rel=2e-3)                 # (1) period 1 s
+    locked = out[(t > 4.0) & (t < 5.0)]
+    assert np.ptp(locked) < 1e-3                                        # (2) a fixed point
+    assert locked[-1] == pytest.approx(TWO_PI - math.acos(omega / 8.0), abs=1e-3)
+    slow = cpg_periods(out[t > 5.5, None], dt)[0]                       # (3) slower cycle
+    assert slow.mean() == pytest.approx(TWO_PI / math.sqrt(omega**2 - 16.0), rel=5e-3)
+
+
+def test_oscillator_waits_for_its_start_time():
+    phase = run_block("cpg.phase", {"omega": TWO_PI, "start": 0.5, "phi0": 1.0}, {"grf": 0.0},
+                      steps=1000)["phase"]
+    assert np.all(phase[:500] == 1.0) and phase[-1] > 1.0
+
+
+@pytest.mark.parametrize("mode", ["compiled", "interpreted"])
+def test_blend_at_share_0_and_1(mode):
+    r0 = run_block("cpg.blend", {"share": 0.0, "start": 0.0}, {"reflex": 0.3, "cpg": 0.9},
+                   mode=mode)["psi"][0]
+    r1 = run_block("cpg.blend", {"share": 1.0, "start": 0.0}, {"reflex": 0.3, "cpg": 0.9},
+                   mode=mode)["psi"][0]
+    before = run_block("cpg.blend", {"share": 1.0, "start": 5.0}, {"reflex": 0.3, "cpg": 0.9},
+                       mode=mode)["psi"][0]
+    assert r0 == 0.3 and r1 == 0.9 and before == 0.3
+
+
+def _synthetic_passive(seconds=30.0, period=0.9):
+    t = np.arange(int(seconds * 1000)) * 1e-3
+    phase = (TWO_PI * t / period) % TWO_PI
+    cols = np.column_stack([phase] * 4)
+    x = cols / TWO_PI
+    def pulse(a, b, edge=0.01):  # motoneuron-like: leaky integrators round the edges
+        return 1 / (1 + np.exp(-(x - a) / edge)) / (1 + np.exp(-(b - x) / edge))
+
+    signals = {"stance": pulse(0.0, 0.7), "swing": pulse(0.72, 0.9),
+               "touchdown": np.exp(-((x - 0.95) ** 2) / 0.002), "liftoff": 0.8 * pulse(0.68, 0.8)}
+    traces = {"t": t, "cpg.phase": cols, "mu_gc.mu": (x < 0.7).astype(float)}
+    traces.update({f"{m}.psi": v for m, v in signals.items()})
+    return traces
+
+
+def test_learned_predictor_reproduces_a_periodic_signal(tmp_path):
+    traces = _synthetic_passive()
+    data = learn(traces, start=5.0, bins=64)
+    for leg, per in data["in_sample_correlation"].items():
+        for m in MOTONEURONS:
+            assert per[m] > 0.99, (leg, m)
+    assert data["step_period_s"]["FL"] == pytest.approx(0.9, abs=2e-3)
+    assert data["omega_rad_s"]["HR"] == pytest.approx(1.1 * TWO_PI / 0.9, rel=5e-3)
+    path = tmp_path / "p.json"
+    path.write_text(json.dumps(data))
+    out = run_block("cpg.predictor", {"file": str(path), "leg": "FL"}, {"phase": 0.2})
+    table = np.array(data["legs"]["FL"]["stance"])
+    assert out["stance"][0] == table[int(0.2 / TWO_PI * 64)]
+
+
+def test_binning_fills_empty_bins_and_correlation_of_flat_map_is_nan():
+    phase = np.r_[np.full(10, 0.1), np.full(10, 3.0)]
+    table = bin_by_phase(phase, np.r_[np.zeros(10), np.ones(10)], 8)
+    assert not np.isnan(table).any()
+    assert math.isnan(correlation(np.zeros(8), phase, np.r_[np.zeros(10), np.ones(10)]))
+
+
+def test_predictor_file_errors_are_located(tmp_path, graph_file):
+    from blocks import GraphError, load
+
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    path = graph_file({"nodes": {"p": {"type": "constant"},
+                                 "pred": {"type": "cpg.predictor",
+                                          "params": {"file": "./bad.json", "leg": "FL"}}},
+                       "edges": [{"from": "p.y", "to": "pred.phase"}]})
+    with pytest.raises(GraphError, match="not a predictor file"):
+        load(path)
