@@ -149,8 +149,7 @@ def _cmd_learn_predictor(args) -> int:
     data["source_run"] = str(args.run_dir)
     write_json(args.output, data)
     print(f"wrote {args.output} ({args.bins} bins, smoothing {args.smooth})")
-    print("leg  step period (s)  omega (rad/s, x{:g})  thesis omega (Table 7.4)".format(
-        args.margin))
+    print(f"leg  step period (s)  omega (rad/s, x{args.margin:g})  thesis omega (Table 7.4)")
     for (leg, omega), thesis in zip(data["omega_rad_s"].items(), THESIS_OMEGA, strict=True):
         print(f"{leg}   {data['step_period_s'][leg]:.3f}            {omega:.3f}"
               f"                {thesis:.3f}")
