@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .analysis import LEGS, AnalysisError
+from .analysis import LEGS, AnalysisError, Settings, contact_from_force
 from .hybrid import MOTONEURONS
 
 TWO_PI = 2.0 * math.pi
@@ -32,10 +32,14 @@ def _window(t: np.ndarray, start: float) -> np.ndarray:
 
 
 def step_periods(mu_gc: np.ndarray, dt: float) -> list[np.ndarray]:
-    """Reflex step-cycle periods per leg: cycles start at the mu_GC 1 -> 0 transition."""
+    """Reflex step-cycle periods per leg: cycles start at the mu_GC 1 -> 0 transition.
+
+    mu_GC is filtered like foot contact (hysteresis 0.6/0.4, blips and gaps under 30 ms
+    dropped), so a bounce at touchdown does not count as a cycle."""
+    contact = contact_from_force(mu_gc, dt, Settings(contact_on_N=0.6, contact_off_N=0.4))
     out = []
     for leg in range(mu_gc.shape[1]):
-        c = mu_gc[:, leg] > 0.5
+        c = contact[:, leg]
         starts = np.flatnonzero(c[:-1] & ~c[1:]) + 1
         out.append(np.diff(starts) * dt)
     return out

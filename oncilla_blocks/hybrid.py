@@ -20,6 +20,14 @@ class _P(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+def load_map(path: str | Path) -> dict:
+    """A predictor file written by `blocks learn-predictor` (JSON)."""
+    data = json.loads(Path(path).read_text())
+    if data.get("format") != "blocks.predictor/1":
+        raise ValueError(f"{path}: not a predictor file (format blocks.predictor/1)")
+    return data
+
+
 @register
 class PhaseOscillator(Block):
     """Load-entrained phase oscillator, eqs 5.15-5.16: phi' = omega - sigma GRF cos(phi).
@@ -38,6 +46,19 @@ class PhaseOscillator(Block):
         sigma: float = Field(0.35, ge=0.0, description="feedback gain [rad/(s N)]")
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
         phi0: float = Field(0.0, description="initial phase [rad]")
+        omega_file: str = Field("", description="take omega for `leg` from a predictor file "
+                                                "(estimated from the step period), unless "
+                                                "omega is given")
+        leg: str = Field("", description="the leg whose omega to read from omega_file")
+
+        @model_validator(mode="after")
+        def _omega_from_file(self):
+            if self.omega_file and "omega" not in self.model_fields_set:
+                omegas = load_map(self.omega_file).get("omega_rad_s", {})
+                if self.leg not in omegas:
+                    raise ValueError(f"{self.omega_file} has no omega for leg '{self.leg}'")
+                self.omega = float(omegas[self.leg])
+            return self
 
     inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}
     outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI))}
@@ -52,14 +73,6 @@ class PhaseOscillator(Block):
         rate = (omega - sigma * grf * math.cos(phi)) * (t >= start)
         nxt = phi + dt * rate
         return nxt - TWO_PI * math.floor(nxt / TWO_PI)
-
-
-def load_map(path: str | Path) -> dict:
-    """A predictor file written by `blocks learn-predictor` (JSON)."""
-    data = json.loads(Path(path).read_text())
-    if data.get("format") != "blocks.predictor/1":
-        raise ValueError(f"{path}: not a predictor file (format blocks.predictor/1)")
-    return data
 
 
 class _PredictorParams(_P):

@@ -29,8 +29,8 @@ def _model_for_run(run_dir: Path):
     return build_model(PlantParams(**params))
 
 
-def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 960,
-               height: int = 544) -> Path:
+def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
+               height: int = 368) -> Path:
     """Replay the pose log of ``run_dir`` into a video with a camera that follows the trunk."""
     _gl_backend()
     import imageio.v2 as imageio
@@ -51,7 +51,7 @@ def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 960,
         renderer = mujoco.Renderer(model, height, width)
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-    cam.distance, cam.elevation, cam.azimuth = 1.1, -15.0, 120.0
+    cam.distance, cam.elevation, cam.azimuth = 1.1, -15.0, 60.0  # from the front left
     step = max(1, int(round((t[1] - t[0] if len(t) > 1 else 1 / fps) ** -1 / fps)))
     output = Path(output)
     tmp = output.with_name(f".{output.stem}.tmp{output.suffix}")

@@ -80,6 +80,9 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
     res, graph = prepare(opts)
     plant = _plant_id(graph)
     patterns = list(opts.record) + ([f"{plant}.*"] if plant else [])
+    if plant:  # what the report's figures and the CPG analyses read, where the graph has it
+        defaults = ["*.psi", "mu_*.mu", "*.cmd", "cpg.phase", "predictor.*"]
+        patterns += [p for p in defaults if not unmatched_patterns(graph, [p])]
     if not opts.record and not plant:
         patterns = ["*"]
     missing = unmatched_patterns(graph, opts.record)

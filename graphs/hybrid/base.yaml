@@ -6,14 +6,17 @@
 extends: ../reflex.yaml
 description: hybrid CPG-reflex controller (section 5.2), passive base
 constants:
-  omega_learned: {FL: 6.9, FR: 6.9, HL: 6.9, HR: 6.9}   # rad/s, see predictor.json
   sigma: 0.35          # Table 7.4
   cpg_start: 6.0       # the CPGs drive once the walk is regular (section 7.2)
   share: 0.6           # CPG share of every ON motoneuron
+  legs: {FL: FL, FR: FR, HL: HL, HR: HR}   # each lane reads its own leg's map
 nodes:
-  cpg: {type: cpg.phase, lanes: legs, params: {omega: $omega_learned, sigma: $sigma}}
+  # omega is estimated from the reflex step period (learn-predictor: 1.1 x 2 pi / T_step);
+  # the thesis's Table 7.4 guessed 3.04 pi fore, 2.86 pi hind
+  cpg: {type: cpg.phase, lanes: legs,
+        params: {omega_file: ./predictor.json, leg: $legs, sigma: $sigma}}
   predictor: {type: cpg.predictor, lanes: legs,
-              params: {file: ./predictor.json, leg: {FL: FL, FR: FR, HL: HL, HR: HR}}}
+              params: {file: ./predictor.json, leg: $legs}}
   blend_stance:    {type: cpg.blend, lanes: legs, params: {start: $cpg_start}}
   blend_swing:     {type: cpg.blend, lanes: legs, params: {start: $cpg_start}}
   blend_touchdown: {type: cpg.blend, lanes: legs, params: {start: $cpg_start}}
