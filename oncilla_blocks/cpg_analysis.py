@@ -31,14 +31,23 @@ def _window(t: np.ndarray, start: float) -> np.ndarray:
     return w
 
 
-def step_periods(mu_gc: np.ndarray, dt: float) -> list[np.ndarray]:
-    """Reflex step-cycle periods per leg: cycles start at the mu_GC 1 -> 0 transition.
+def ground_contact(traces: dict[str, np.ndarray], dt: float) -> np.ndarray:
+    """Per-leg ground contact for segmenting step cycles.
 
-    mu_GC is filtered like foot contact (hysteresis 0.6/0.4, blips and gaps under 30 ms
-    dropped), so a bounce at touchdown does not count as a cycle."""
-    contact = contact_from_force(mu_gc, dt, Settings(contact_on_N=0.6, contact_off_N=0.4))
+    The run's ``contact`` (from the true foot force, filtered as in the gait analysis) when
+    present: under sensor noise mu_GC itself flickers. Otherwise mu_GC, filtered the same way
+    (hysteresis 0.6/0.4, blips and gaps under 30 ms dropped)."""
+    if "contact" in traces:
+        return np.asarray(traces["contact"], dtype=bool)
+    return contact_from_force(traces["mu_gc.mu"], dt, Settings(contact_on_N=0.6,
+                                                               contact_off_N=0.4))
+
+
+def step_periods(contact: np.ndarray, dt: float) -> list[np.ndarray]:
+    """Reflex step-cycle periods per leg: cycles start at the ground contact 1 -> 0
+    transition (the mu_GC 1 -> 0 transition of the thesis)."""
     out = []
-    for leg in range(mu_gc.shape[1]):
+    for leg in range(contact.shape[1]):
         c = contact[:, leg]
         starts = np.flatnonzero(c[:-1] & ~c[1:]) + 1
         out.append(np.diff(starts) * dt)
@@ -89,7 +98,7 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     w = _window(t, start)
     phase = traces["cpg.phase"][w]
     legs, omega, corr = {}, {}, {}
-    rc_periods = step_periods(traces["mu_gc.mu"][w], dt)
+    rc_periods = step_periods(ground_contact(traces, dt)[w], dt)
     for i, leg in enumerate(LEGS):
         legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"{m}.psi"][w][:, i], bins,
                                      smooth).round(5).tolist() for m in MOTONEURONS}
@@ -118,7 +127,7 @@ def passive_report(traces: dict[str, np.ndarray], start: float = 10.0) -> str:
     t = traces["t"]
     dt = float(t[1] - t[0])
     w = _window(t, start)
-    rc = step_periods(traces["mu_gc.mu"][w], dt)
+    rc = step_periods(ground_contact(traces, dt)[w], dt)
     cpg = cpg_periods(traces["cpg.phase"][w], dt)
     lines = ["| period (s) | " + " | ".join(LEGS) + " |", "|---|---|---|---|---|"]
     lines.append("| reflex step cycle (ours) | " + " | ".join(
