@@ -131,10 +131,13 @@ def _cmd_bench(args) -> int:
 
 
 def _cmd_experiment(args) -> int:
-    from .experiments import run_all
+    from . import experiments, hybrid_experiments
 
     seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
-    run_all(Path(args.out), duration=args.duration, seeds=seeds, workers=args.workers)
+    module = experiments if args.name == "reflex" else hybrid_experiments
+    out = args.out or f"runs/experiments/{args.name}"
+    args.out = out
+    module.run_all(Path(out), duration=args.duration, seeds=seeds, workers=args.workers)
     print(Path(args.out, "summary.md").read_text())
     return 0
 
@@ -237,8 +240,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(fn=_cmd_bench)
 
     s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
-    s.add_argument("name", choices=("reflex",))
-    s.add_argument("--out", default="runs/experiments/reflex")
+    s.add_argument("name", choices=("reflex", "hybrid"))
+    s.add_argument("--out", help="default runs/experiments/NAME")
     s.add_argument("--duration", type=float, default=60.0, help="flat-ground runs (s)")
     s.add_argument("--seeds", help="comma-separated noise seeds (default 0,1,2,3,4)")
     s.add_argument("--workers", type=int, default=2)
