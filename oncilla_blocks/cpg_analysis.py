@@ -100,12 +100,15 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     legs, omega, corr = {}, {}, {}
     rc_periods = step_periods(ground_contact(traces, dt)[w], dt)
     for i, leg in enumerate(LEGS):
+        if len(rc_periods[i]) < 2:
+            raise AnalysisError(f"leg {leg}: fewer than two step cycles after {start:g} s")
+    # the legs of a walk share one stride: per-leg estimates differ only by noise, and
+    # unequal omegas let the oscillators drift apart over a long run
+    common = margin * TWO_PI / float(np.mean([p.mean() for p in rc_periods]))
+    for i, leg in enumerate(LEGS):
         legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"{m}.psi"][w][:, i], bins,
                                      smooth).round(5).tolist() for m in MOTONEURONS}
-        periods = rc_periods[i]
-        if len(periods) < 2:
-            raise AnalysisError(f"leg {leg}: fewer than two step cycles after {start:g} s")
-        omega[leg] = margin * TWO_PI / float(periods.mean())
+        omega[leg] = common
         corr[leg] = {m: correlation(np.array(legs[leg][m]), phase[:, i],
                                     traces[f"{m}.psi"][w][:, i]) for m in MOTONEURONS}
     return {"format": "blocks.predictor/1", "bins": bins, "smooth": smooth,

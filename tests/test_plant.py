@@ -121,3 +121,11 @@ def test_tipping_over_is_a_fall_not_an_exception():
     outs = _hold(plant, 3.0)
     assert len(outs) < 3000
     assert plant.stop_reason and plant.status_time is not None
+
+
+def test_open_loop_sine_trot_walks_forward_ten_seconds():
+    sim = Simulator(load("graphs/demo/sine_trot.yaml"), record=["plant.trunk_pos"])
+    res = sim.run(10.0)
+    x = res.traces["plant.trunk_pos"][:, 0]
+    assert res.status == "completed"
+    assert x[-1] - x[0] > 0.5
