@@ -87,10 +87,14 @@ def bench(args) -> int:
 
         graph = load(args.graph)
         sim = Simulator(graph, mode="compiled")
-        loop = _time_sim(sim, steps)
-        alone = _plant_alone(graph, steps)
+        # interleaved repeats, medians quoted: one slow repeat (a busy core) does not decide
+        loops, alones = [], []
+        for _ in range(3):
+            loops.append(_time_sim(sim, steps))
+            alones.append(_plant_alone(graph, steps))
+        loop, alone = float(np.median(loops)), float(np.median(alones))
         print(f"{args.graph}: closed loop {loop:.1f} us/step ({sim.backend}), plant alone "
-              f"{alone:.1f} us/step, ratio {loop / alone:.3f}x")
+              f"{alone:.1f} us/step, ratio {loop / alone:.3f}x (medians of 3)")
         return 0
     graph = synthetic_graph()
     n_blocks = len(graph.nodes)
