@@ -27,41 +27,35 @@ def add_delay(res: Resolved, delay: str | float) -> None:
             spec.edges[i] = e.model_copy(update={"delay": delay})
 
 
-def _noise_node(res: Resolved, nid: str, lanes: int, sd: float, where) -> None:
-    res.spec.nodes[nid] = NodeSpec(type="noise", lanes=lanes, params={"sd": sd})
+def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
+                  outgoing: bool) -> None:
+    """Put a noise node on a boundary port: after an output (sensor) or before an input."""
+    spec = res.spec
+    end = f"{bid}.{pname}"
+    key = "from_" if outgoing else "to"
+    wired = [i for i, e in enumerate(spec.edges) if getattr(e, key) == end]
+    if not wired:
+        return
+    nid = f"noise_{bid}_{pname}"
+    where = res.node_where.get(bid, (res.file, None))
+    spec.nodes[nid] = NodeSpec(type="noise", lanes=port.lanes or 1,
+                               params={"sd": share * (port.range[1] - port.range[0])})
     res.node_where[nid] = where
+    for i in wired:
+        spec.edges[i] = spec.edges[i].model_copy(
+            update={key: f"{nid}.y" if outgoing else f"{nid}.u"})
+    link = {"from": end, "to": f"{nid}.u"} if outgoing else {"from": f"{nid}.y", "to": end}
+    spec.edges.append(EdgeSpec(**link))
+    res.edge_where.append(where)
+    res.edge_key_lines.append({})
 
 
 def add_noise(res: Resolved, share: float) -> None:
     """Noise of ``share`` x range on every wired sensor and every command."""
     if share <= 0:
         return
-    spec = res.spec
     for bid, cls in _boundary_nodes(res).items():
-        where = res.node_where.get(bid, (res.file, None))
         for pname, port in cls.outputs.items():
-            src = f"{bid}.{pname}"
-            users = [i for i, e in enumerate(spec.edges) if e.from_ == src]
-            if not users:
-                continue
-            nid = f"noise_{bid}_{pname}"
-            _noise_node(res, nid, port.lanes or 1, share * (port.range[1] - port.range[0]),
-                        where)
-            for i in users:
-                spec.edges[i] = spec.edges[i].model_copy(update={"from_": f"{nid}.y"})
-            spec.edges.append(EdgeSpec(**{"from": src, "to": f"{nid}.u"}))
-            res.edge_where.append(where)
-            res.edge_key_lines.append({})
+            _splice_noise(res, bid, pname, port, share, outgoing=True)
         for pname, port in cls.inputs.items():
-            dst = f"{bid}.{pname}"
-            drivers = [i for i, e in enumerate(spec.edges) if e.to == dst]
-            if not drivers:
-                continue
-            nid = f"noise_{bid}_{pname}"
-            _noise_node(res, nid, port.lanes or 1, share * (port.range[1] - port.range[0]),
-                        where)
-            for i in drivers:
-                spec.edges[i] = spec.edges[i].model_copy(update={"to": f"{nid}.u"})
-            spec.edges.append(EdgeSpec(**{"from": f"{nid}.y", "to": dst}))
-            res.edge_where.append(where)
-            res.edge_key_lines.append({})
+            _splice_noise(res, bid, pname, port, share, outgoing=False)
