@@ -44,6 +44,7 @@ class Plan:
     rings: list[tuple[EdgeInst, int, int]] = field(default_factory=list)  # edge, lane, S base
     record: list[tuple[str, str]] = field(default_factory=list)  # recorded node.port
     record_col: dict[Ref, int] = field(default_factory=dict)
+    _ring_base: dict = field(default_factory=dict)  # (edge id, lane) -> S index of its ring
 
     def inputs_of(self, nid: str, port: str, lane: int) -> list[Term]:
         terms = []
@@ -68,8 +69,6 @@ class Plan:
     @property
     def n_record(self) -> int:
         return len(self.record_col)
-
-    _ring_base: dict = field(default_factory=dict)
 
 
 def signal_names(graph: Graph) -> list[str]:

@@ -37,6 +37,10 @@ def _cmd_visualize(args) -> int:
     from blocks import load
     from blocks.visualize import write_diagram
 
+    if Path(args.out).suffix.lower() not in (".svg", ".png", ".dot", ".mmd"):
+        print(f"blocks visualize: {args.out}: the diagram must end in .svg, .png, .dot or .mmd",
+              file=sys.stderr)
+        return EXIT_USER
     graph = load(args.file)
     write_diagram(graph, Path(args.out))
     print(f"wrote {args.out}")
