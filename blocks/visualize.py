@@ -99,9 +99,11 @@ def draw(graph: Graph, fmt: str) -> bytes:
         (x0, y0), (x1, y1) = pos[e.src], pos[e.dst]
         inh = inhibitory(e)
         rad = 0.15 + 0.12 * k if e.src != e.dst else 0.0
-        if x1 < x0:
-            rad = -rad - 0.3  # feedback edges curve the other way
-        arrow = FancyArrowPatch((x0 + half_w, y0), (x1 - half_w, y1),
+        start, end = (x0 + half_w, y0), (x1 - half_w, y1)
+        if x1 < x0:  # feedback: leave from the bottom, arrive at the bottom, curve below
+            rad = -(0.35 + 0.05 * k)
+            start, end = (x0, y0 - half_h), (x1, y1 - half_h)
+        arrow = FancyArrowPatch(start, end,
                                 connectionstyle=f"arc3,rad={rad}",
                                 arrowstyle="-[" if inh else "-|>", mutation_scale=9,
                                 color="#c0392b" if inh else "#555555",
@@ -120,10 +122,14 @@ def draw(graph: Graph, fmt: str) -> bytes:
         lanes = f" ×{n.lanes}" if n.lanes > 1 else ""
         ax.text(x, y + 0.09, nid, ha="center", va="center", fontsize=8, weight="bold")
         ax.text(x, y - 0.17, n.cls.type_name + lanes, ha="center", va="center", fontsize=6)
-    for kind, col in sorted(COLUMNS.items(), key=lambda kv: kv[1]):
-        if any(graph.nodes[n].cls.kind == kind for n in graph.nodes):
-            ax.text(col * 3.0, max(ys) + 1.0, kind.replace("_", " "), ha="center",
-                    fontsize=9, style="italic", color="#444444")
+    present = {n.cls.kind for n in graph.nodes.values()}
+    headings: dict[int, list[str]] = {}
+    for kind, col in COLUMNS.items():
+        if kind in present:
+            headings.setdefault(col, []).append(kind.replace("_", " "))
+    for col, kinds in headings.items():
+        ax.text(col * 3.0, max(ys) + 1.0, " / ".join(kinds), ha="center", fontsize=9,
+                style="italic", color="#444444")
     ax.plot([], [], color="#555555", label="excitatory")
     ax.plot([], [], color="#c0392b", linestyle="--", label="inhibitory")
     ax.legend(loc="lower right", fontsize=7)
