@@ -59,10 +59,6 @@ class Plan:
         return self.graph.nodes[nid]
 
     @property
-    def n_state(self) -> int:
-        return len(self.state_init)
-
-    @property
     def n_noise(self) -> int:
         return len(self.noise_col)
 

@@ -67,18 +67,3 @@ def build_spec(p: TerrainParams) -> mujoco.MjSpec:
              (p.obstacle_depth / 2.0, 0.1, h / 2.0), 0.0, p.friction)
     return spec
 
-
-def ground_height(p: TerrainParams, x: float) -> float:
-    """Height of the walking surface at x along the centreline (for analysis)."""
-    if p.terrain != "ramp":
-        return 0.0
-    rise = p.ramp_slope * p.ramp_length
-    up_end = p.ramp_start + p.ramp_length
-    down_start = up_end + p.ramp_top
-    if x <= p.ramp_start:
-        return 0.0
-    if x <= up_end:
-        return (x - p.ramp_start) * p.ramp_slope
-    if x <= down_start:
-        return rise
-    return max(0.0, rise - (x - down_start) * p.ramp_slope)
