@@ -88,8 +88,14 @@ def predict(table: np.ndarray, phase: np.ndarray) -> np.ndarray:
 
 
 def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
-          smooth: int = 1, margin: float = 1.1) -> dict:
-    """The predictor file content, with periods, omega estimates and in-sample correlations."""
+          smooth: int = 1, margin: float = 1.1, load_ratio: float = 0.95) -> dict:
+    """The predictor file content, with periods, omega and sigma estimates and in-sample
+    correlations.
+
+    omega = margin x 2 pi / T_step; sigma = load_ratio x omega / mean stance GRF, so the
+    load feedback slows the oscillator in stance without locking it (sigma N < omega on
+    average): a sigma fixed across conditions locked the slow delayed gait and let the fast
+    noisy one slip."""
     t = traces["t"]
     for name in ("cpg.phase", "mu_gc.mu", *(f"{m}.psi" for m in MOTONEURONS)):
         if name not in traces:
@@ -105,6 +111,10 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     # the legs of a walk share one stride: per-leg estimates differ only by noise, and
     # unequal omegas let the oscillators drift apart over a long run
     common = margin * TWO_PI / float(np.mean([p.mean() for p in rc_periods]))
+    contact = ground_contact(traces, dt)[w]
+    grf = float(traces["foot_force"][w][contact].mean()) if "foot_force" in traces \
+        and contact.any() else float("nan")
+    sigma = load_ratio * common / grf if np.isfinite(grf) and grf > 0 else 0.35
     for i, leg in enumerate(LEGS):
         legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"{m}.psi"][w][:, i], bins,
                                      smooth).round(5).tolist() for m in MOTONEURONS}
@@ -114,6 +124,7 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     return {"format": "blocks.predictor/1", "bins": bins, "smooth": smooth,
             "window_start_s": start, "legs": legs,
             "omega_rad_s": omega, "omega_margin": margin,
+            "sigma": sigma, "sigma_load_ratio": load_ratio, "stance_grf_mean_N": grf,
             "step_period_s": {leg: float(rc_periods[i].mean()) for i, leg in enumerate(LEGS)},
             "in_sample_correlation": corr}
 

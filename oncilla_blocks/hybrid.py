@@ -46,18 +46,22 @@ class PhaseOscillator(Block):
         sigma: float = Field(0.35, ge=0.0, description="feedback gain [rad/(s N)]")
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
         phi0: float = Field(0.0, description="initial phase [rad]")
-        omega_file: str = Field("", description="take omega for `leg` from a predictor file "
-                                                "(estimated from the step period), unless "
-                                                "omega is given")
+        omega_file: str = Field("", description="take omega for `leg` (and sigma) from a "
+                                                "predictor file, unless they are given")
         leg: str = Field("", description="the leg whose omega to read from omega_file")
 
         @model_validator(mode="after")
         def _omega_from_file(self):
-            if self.omega_file and "omega" not in self.model_fields_set:
-                omegas = load_map(self.omega_file).get("omega_rad_s", {})
+            if not self.omega_file:
+                return self
+            data = load_map(self.omega_file)
+            if "omega" not in self.model_fields_set:
+                omegas = data.get("omega_rad_s", {})
                 if self.leg not in omegas:
                     raise ValueError(f"{self.omega_file} has no omega for leg '{self.leg}'")
                 self.omega = float(omegas[self.leg])
+            if "sigma" not in self.model_fields_set and "sigma" in data:
+                self.sigma = float(data["sigma"])
             return self
 
     inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}

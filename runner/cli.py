@@ -152,10 +152,11 @@ def _cmd_learn_predictor(args) -> int:
     from oncilla_blocks.runfolder import load_traces
 
     data = learn(load_traces(args.run_dir), start=args.start, bins=args.bins,
-                 smooth=args.smooth, margin=args.margin)
+                 smooth=args.smooth, margin=args.margin, load_ratio=args.load_ratio)
     data["source_run"] = str(args.run_dir)
     write_json(args.output, data)
-    print(f"wrote {args.output} ({args.bins} bins, smoothing {args.smooth})")
+    print(f"wrote {args.output} ({args.bins} bins, smoothing {args.smooth}; sigma "
+          f"{data['sigma']:.3f}, Table 7.4: 0.35)")
     print(f"leg  step period (s)  omega (rad/s, x{args.margin:g})  thesis omega (Table 7.4)")
     for (leg, omega), thesis in zip(data["omega_rad_s"].items(), THESIS_OMEGA, strict=True):
         print(f"{leg}   {data['step_period_s'][leg]:.3f}            {omega:.3f}"
@@ -260,6 +261,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--smooth", type=int, default=1, help="circular moving average (bins)")
     s.add_argument("--margin", type=float, default=1.1,
                    help="omega = margin x 2 pi / step period (default 1.1, FEASIBILITY.md)")
+    s.add_argument("--load-ratio", type=float, default=0.95,
+                   help="sigma = ratio x omega / mean stance GRF (default 0.95)")
     s.set_defaults(fn=_cmd_learn_predictor)
 
     s = sub.add_parser("cpg-report", help="Tables 7.5 and 7.6 from a passive run")

@@ -6,18 +6,15 @@
 extends: ../reflex.yaml
 description: hybrid CPG-reflex controller (section 5.2), passive base
 constants:
-  # re-tuned from Table 7.4's 0.35: at 0.35 the oscillators slipped from their legs under
-  # noise + delay and the gait drifted from a trot into a pace after ~10 s (sd of T_st
-  # 49 ms); 0.6 holds each CPG to its leg's load (10 ms, a trot for the whole run)
-  sigma: 0.6
   cpg_start: 6.0       # the CPGs drive once the walk is regular (section 7.2)
   share: 0.6           # CPG share of every ON motoneuron
   legs: {FL: FL, FR: FR, HL: HL, HR: HR}   # each lane reads its own leg's map
 nodes:
-  # omega is estimated from the reflex step period (learn-predictor: 1.1 x 2 pi / T_step);
-  # the thesis's Table 7.4 guessed 3.04 pi fore, 2.86 pi hind
-  cpg: {type: cpg.phase, lanes: legs,
-        params: {omega_file: ./predictor.json, leg: $legs, sigma: $sigma}}
+  # omega and sigma come from the predictor file: omega = 1.1 x 2 pi / T_step (the thesis's
+  # Table 7.4 guessed 3.04 pi fore, 2.86 pi hind) and sigma = 0.95 omega / mean stance GRF
+  # (Table 7.4's fixed 0.35 let the oscillators slip into a pace under noise + delay, and
+  # a fixed 0.6 locked them in stance under delay alone); `--set cpg.sigma=...` overrides
+  cpg: {type: cpg.phase, lanes: legs, params: {omega_file: ./predictor.json, leg: $legs}}
   predictor: {type: cpg.predictor, lanes: legs,
               params: {file: ./predictor.json, leg: $legs}}
   blend_stance:    {type: cpg.blend, lanes: legs, params: {start: $cpg_start}}
