@@ -127,6 +127,27 @@ def cpg_phase(tr: dict, out: Path, window) -> list[Path] | None:
     return _save(fig, out, "cpg_phase")
 
 
+def phase_map(data: dict, out_png: Path) -> Path:
+    """The learned motoneuron map against CPG phase, one panel per motoneuron (Fig. 7.15)."""
+    names = ("stance", "swing", "touchdown", "liftoff")
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 7), sharex=True)
+    for ax, name in zip(axes, names, strict=True):
+        for leg, tables in data["legs"].items():
+            table = np.asarray(tables[name])
+            phase = (np.arange(len(table)) + 0.5) / len(table) * 2 * np.pi
+            ax.step(phase, table, where="mid", label=leg)
+        ax.set_ylabel(f"Ψ {name}")
+        ax.set_ylim(-0.05, 1.05)
+    axes[0].legend(ncol=4, fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("CPG phase φ (rad)")
+    fig.suptitle("Predicted motoneurons over one CPG cycle")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    write_bytes(out_png, buf.getvalue())
+    return out_png
+
+
 def _num(value) -> str:
     return "n/a" if value is None else f"{value:.3f}"
 

@@ -155,7 +155,10 @@ def _cmd_learn_predictor(args) -> int:
                  smooth=args.smooth, margin=args.margin, load_ratio=args.load_ratio)
     data["source_run"] = str(args.run_dir)
     write_json(args.output, data)
-    print(f"wrote {args.output} ({args.bins} bins, smoothing {args.smooth}; sigma "
+    from oncilla_blocks.report import phase_map
+
+    figure = phase_map(data, Path(args.output).with_suffix(".png"))
+    print(f"wrote {args.output} and {figure} ({args.bins} bins, smoothing {args.smooth}; sigma "
           f"{data['sigma']:.3f}, Table 7.4: 0.35)")
     print(f"leg  step period (s)  omega (rad/s, x{args.margin:g})  thesis omega (Table 7.4)")
     for (leg, omega), thesis in zip(data["omega_rad_s"].items(), THESIS_OMEGA, strict=True):
