@@ -82,3 +82,22 @@ def test_bench_prints_both_modes(capsys):
     assert main(["bench", "--steps", "500"]) == 0
     out = capsys.readouterr().out
     assert "interpreted" in out and "compiled" in out and "speed-up" in out
+
+
+def test_passive_run_learns_a_predictor_and_reports_the_cpg_tables(tmp_path, capsys):
+    """A short passive run on the real plant: the CPGs lock to the step cycle."""
+    run = tmp_path / "passive"
+    assert main(["run", "graphs/hybrid/passive.yaml", "--duration", "14", "--out",
+                 str(run)]) == 0
+    out = tmp_path / "map.json"
+    assert main(["learn-predictor", str(run), "-o", str(out), "--start", "6"]) == 0
+    data = json.loads(out.read_text())
+    assert data["format"] == "blocks.predictor/1" and len(data["legs"]["HL"]["swing"]) == 64
+    assert min(min(v.values()) for v in data["in_sample_correlation"].values()) > 0.8
+    assert out.with_suffix(".png").exists()
+    capsys.readouterr()
+    assert main(["cpg-report", str(run), "--start", "6"]) == 0
+    report = capsys.readouterr().out
+    ratios = [float(x) for x in report.split("| CPG / reflex |")[1].split("\n")[0]
+              .strip(" |").split("|")]
+    assert all(abs(r - 1.0) < 0.05 for r in ratios)
