@@ -122,6 +122,8 @@ class OncillaPlant(BoundaryBlock):
         # a servo follows its target through its own bandwidth, not at the control rate
         self._lag = 1.0 - math.exp(-dt / params.servo_tau) if params.servo_tau > 0 else 1.0
         self._target = np.zeros(len(self._ctrl_idx))
+        self._command = np.zeros(len(self._ctrl_idx))       # scratch buffers of the loop
+        self._gathered = np.zeros(len(self._select))
         self.status_time = None
 
     # -- state -------------------------------------------------------------------------------
@@ -155,7 +157,9 @@ class OncillaPlant(BoundaryBlock):
     def read(self) -> None:
         d = self.data
         out = self.out_buffer
-        out[self._rest] = d.sensordata[self._select] * self._scale
+        np.take(d.sensordata, self._select, out=self._gathered)
+        np.multiply(self._gathered, self._scale, out=self._gathered)
+        out[self._rest] = self._gathered
         R = d.xmat[self._trunk]
         out[self._head] = math.asin(max(-1.0, min(1.0, R[6]))) * DEG          # nose up +
         out[self._head + 1] = math.atan2(R[7], R[8]) * DEG                     # left up +
@@ -163,7 +167,11 @@ class OncillaPlant(BoundaryBlock):
 
     def advance(self) -> str:
         m, d = self.model, self.data
-        self._target += self._lag * (np.radians(self.in_buffer) - self._target)
+        # target += lag * (radians(command) - target), without per-step temporaries
+        np.multiply(self.in_buffer, math.pi / 180.0, out=self._command)
+        self._command -= self._target
+        self._command *= self._lag
+        self._target += self._command
         d.ctrl[self._ctrl_idx] = self._target
         for _ in range(self.params.substeps):
             mujoco.mj_step(m, d)
