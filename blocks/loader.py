@@ -3,7 +3,8 @@
 Merge rules for a file that ``extends:`` a base:
 
 * ``dt``, ``description``: replaced when given.
-* ``constants``, ``lanes``, ``groups``, ``maps``: merged key by key.
+* ``constants``, ``lanes``, ``groups``, ``maps``, ``roles``: merged key by key; ``requires``:
+  the union.
 * ``nodes``: a new id adds a node; an existing id merges into it (``type``/``lanes`` replaced,
   ``params`` merged key by key); ``id: null`` removes the node and every edge touching it.
 * ``remove_edges``: drops base edges, named by ``name`` or as ``'a.x -> b.y'``.
@@ -160,8 +161,9 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
     for name in ("dt", "description"):
         if name in fields:
             setattr(base, name, getattr(spec, name))
-    for name in ("constants", "lanes", "groups", "maps"):
+    for name in ("constants", "lanes", "groups", "maps", "roles"):
         getattr(base, name).update(getattr(spec, name))
+    base.requires += [r for r in spec.requires if r not in base.requires]
     for nid, node in spec.nodes.items():
         line = _where_of(raw, "nodes", nid)
         if node is None:

@@ -50,6 +50,9 @@ class GraphSpec(_Strict):
     """A whole graph file, after ``extends`` is resolved."""
 
     extends: str | None = Field(None, description="base graph file, relative to this one")
+    requires: list[str] = Field(default_factory=list,
+                                description="plugins (block modules) this graph needs; a graph "
+                                            "never imports code, the user passes --plugin")
     description: str = ""
     dt: float | str = Field("1ms", description="control step")
     constants: dict[str, ParamValue] = Field(
@@ -65,6 +68,10 @@ class GraphSpec(_Strict):
     edges: list[EdgeSpec] = Field(default_factory=list)
     remove_edges: list[str] = Field(default_factory=list,
                                     description="base edges to drop, by name or 'a.x -> b.y'")
+    roles: dict[str, str] = Field(
+        default_factory=dict, description="which signal (node.port) plays which role in the "
+                                          "reports, e.g. contact: mu_gc.mu; see the plant's "
+                                          "profile for the roles it knows")
 
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(ms|s|us)?\s*$")
