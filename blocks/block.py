@@ -17,16 +17,25 @@ exchange values through flat float64 buffers and have no feedthrough.
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import inspect
+import os
+import re
+import sys
+import typing
 from dataclasses import dataclass
 from importlib.metadata import entry_points
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-KINDS = ("source", "sensor", "interneuron", "direct_action", "motoneuron", "cpg", "blend",
-         "output", "math", "plant")
+from .errors import GraphError, Problem
+from .kernel import KernelError, check_kernel
+
+TYPE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
 @dataclass(frozen=True)
@@ -41,6 +50,7 @@ class Port:
     summing: bool = False       # a synapse: any number of weighted edges, summed (0 if none)
     default: float | None = None  # value of an unconnected input; None = must be connected
     private: bool = False       # analysis-only output: recorded, never wired to a controller
+    inhibitory: bool = False    # a synapse whose edges inhibit (drawn dashed in diagrams)
 
 
 class NoParams(BaseModel):
@@ -51,7 +61,7 @@ class Block:
     """Base of all fusable blocks; subclasses set the class attributes below."""
 
     type_name: ClassVar[str] = ""
-    kind: ClassVar[str] = "math"
+    kind: ClassVar[str] = "math"    # free text: diagrams group and colour nodes by kind
     Params: ClassVar[type[BaseModel]] = NoParams
     inputs: ClassVar[dict[str, Port]] = {}
     outputs: ClassVar[dict[str, Port]] = {}
@@ -76,24 +86,52 @@ class Block:
         return False
 
 
+@dataclass
+class LoopIO:
+    """A boundary block's per-step work as numba-compilable functions, so the compiled run
+    loop never returns to Python between steps.
+
+    Per step: ``read(out, *args)`` fills the output buffer; after the controller step,
+    ``write(inp, *args)`` applies the inputs and returns 0 or a stop code; ``external`` (a
+    ctypes function of two pointers, e.g. a physics step) is called ``repeats`` times with
+    ``external_args``; ``check(*args)`` returns 0 or a stop code. ``BoundaryBlock.stop(code)``
+    turns a code into a status and a reason.
+    """
+
+    read: Any
+    write: Any
+    check: Any
+    args: tuple
+    external: Any = None
+    external_args: tuple = ()
+    repeats: int = 1
+
+
 class BoundaryBlock(Block):
     """A block that lives outside the fused step (e.g. a physics plant).
 
-    Per control step the scheduler calls ``read()`` (fill ``out_buffer`` with the outputs of
-    this step), runs the controller, which writes ``in_buffer``, then ``advance()``, which
-    applies the inputs and returns '' to go on or a status ('fell', 'error') to stop.
-    Buffers are flat: each port's lanes are contiguous, ports in declaration order.
+    Per control step the scheduler calls ``read()`` (fill the outputs of this step), runs the
+    controller, which writes the inputs, then ``advance()``, which applies them and returns ''
+    to go on or a status ('fell', 'error') to stop. Ports are named views of flat buffers
+    laid out by the plan (``self.out["acc"]``, ``self.inp["hip_cmd"]``): a block never
+    computes an offset. ``loop_io()`` may offer the same work as compiled functions.
     """
 
     kind: ClassVar[str] = "plant"
+    profile: ClassVar[Any] = None   # a RunProfile: standard traces, recordings, analysis
 
     def __init__(self, params: BaseModel, lanes: int, dt: float):
+        from .plan import buffer_size, port_layout
+
         self.params = params
         self.lanes = lanes
         self.dt = dt
-        self.out_buffer = np.zeros(sum(self.port_lanes(p, lanes)
-                                       for p in self.outputs.values()))
-        self.in_buffer = np.zeros(sum(self.port_lanes(p, lanes) for p in self.inputs.values()))
+        self.out_layout = port_layout(self.outputs, lanes)
+        self.in_layout = port_layout(self.inputs, lanes)
+        self.out_buffer = np.zeros(buffer_size(self.out_layout))
+        self.in_buffer = np.zeros(buffer_size(self.in_layout))
+        self.out = {name: self.out_buffer[sl] for name, sl in self.out_layout.items()}
+        self.inp = {name: self.in_buffer[sl] for name, sl in self.in_layout.items()}
         self.stop_reason = ""
 
     @staticmethod
@@ -111,11 +149,23 @@ class BoundaryBlock(Block):
     def reset(self, seed: int) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
+    def begin(self, steps: int) -> None:
+        """Called before a run of at most ``steps`` steps (e.g. to size a log)."""
+
     def read(self) -> None:  # pragma: no cover - interface
         raise NotImplementedError
 
     def advance(self) -> str:  # pragma: no cover - interface
         raise NotImplementedError
+
+    def loop_io(self) -> LoopIO | None:
+        """The compiled form of read/advance, or None to be stepped from Python."""
+        return None
+
+    def stop(self, code: int, step: int) -> str:
+        """Status ('fell', 'error') for a stop code of ``loop_io``; sets ``stop_reason``."""
+        self.stop_reason = f"stop code {code} at step {step}"
+        return "error"
 
     def extra_traces(self) -> dict[str, np.ndarray]:
         """Arrays the block logged itself (e.g. a pose log for replays), saved with the run."""
@@ -126,29 +176,140 @@ class BoundaryBlock(Block):
 
 
 REGISTRY: dict[str, type[Block]] = {}
+KERNEL_PROBLEMS: dict[str, list[Problem]] = {}   # block type -> why its kernels cannot fuse
+PLUGINS: dict[str, str] = {}            # plugin name -> where it came from
+PLUGIN_PROBLEMS: dict[str, str] = {}    # plugin name -> why it failed to load
 _ENTRY_POINTS_LOADED = False
 ENTRY_POINT_GROUP = "blocks.types"
+PLUGIN_ENV = "BLOCKS_PLUGINS"
+
+
+def _table_params(cls: type[Block]) -> set[str]:
+    out = set()
+    for name, info in cls.Params.model_fields.items():
+        if typing.get_origin(info.annotation) in (tuple, list):
+            out.add(name)
+    return out
+
+
+def _kernel_problems(cls: type[Block]) -> list[Problem]:
+    """Everything that would stop this block's kernels from fusing, located in its source."""
+    file, line = _class_origin(cls)
+    where = f"block type '{cls.type_name}' ({cls.__name__})"
+    problems = []
+    fields = cls.Params.model_fields
+    known = set(cls.inputs) | set(cls.state) | set(fields) | {"dt", "t", "randn"}
+    tables = _table_params(cls)
+    if cls.state and cls.update is None:
+        problems.append(Problem(file, line, f"{where} has state but no update()"))
+    if cls.outputs and cls.output is None:
+        problems.append(Problem(file, line, f"{where} has outputs but no output()"))
+    for which, n_results in (("output", len(cls.outputs)), ("update", len(cls.state))):
+        fn = getattr(cls, which)
+        if fn is None:
+            continue
+        if not callable(fn):
+            problems.append(Problem(file, line, f"{where}.{which} is not a function"))
+            continue
+        for arg in cls.kernel_args(which):
+            text = arg in fields and fields[arg].annotation in (str, str | None)
+            if arg not in known or text:
+                why = ("is a text parameter; kernels read numbers" if text else
+                       "is not an input, state, parameter, dt, t or randn")
+                problems.append(Problem(*_origin_of(fn, file, line),
+                                        f"{where}.{which} argument '{arg}' {why}"))
+        try:
+            check_kernel(fn, which, max(n_results, 1), tables & set(cls.kernel_args(which)))
+        except KernelError as exc:
+            problems.append(Problem(exc.file or file, exc.line or line,
+                                    f"{where}: kernel {exc.message}"))
+    return problems
+
+
+def _class_origin(cls) -> tuple[str, int | None]:
+    try:
+        return inspect.getsourcefile(cls) or "<unknown>", inspect.getsourcelines(cls)[1]
+    except (OSError, TypeError):
+        return "<unknown>", None
+
+
+def _origin_of(fn, file, line) -> tuple[str, int | None]:
+    try:
+        return inspect.getsourcefile(fn) or file, inspect.getsourcelines(fn)[1]
+    except (OSError, TypeError):
+        return file, line
 
 
 def register(cls: type[Block]) -> type[Block]:
-    """Class decorator: make a block available to graph files under ``cls.type_name``."""
-    if not cls.type_name:
-        raise TypeError(f"{cls.__name__} has no type_name")
-    if cls.kind not in KINDS:
-        raise TypeError(f"{cls.__name__}.kind '{cls.kind}' is not one of {KINDS}")
+    """Class decorator: make a block available to graph files under ``cls.type_name``.
+
+    Its kernels are checked here, by inlining them with placeholder arguments; a block whose
+    kernels cannot fuse is still registered, and a graph that uses it reports why (located
+    in the kernel's source), so a bad plugin never breaks graphs that do not use it.
+    """
+    if not cls.type_name or not TYPE_NAME.match(cls.type_name):
+        raise TypeError(f"{cls.__name__}: type_name {cls.type_name!r} must be a dotted "
+                        "identifier such as 'my_blocks.filter'")
     if cls.type_name in REGISTRY and REGISTRY[cls.type_name] is not cls:
-        raise TypeError(f"block type '{cls.type_name}' registered twice")
-    known = set(cls.inputs) | set(cls.state) | set(cls.Params.model_fields)
-    known |= {"dt", "t", "randn"}
-    for which in ("output", "update"):
-        for arg in cls.kernel_args(which):
-            if arg not in known:
-                raise TypeError(f"{cls.__name__}.{which} argument '{arg}' is not an input, "
-                                "state, parameter, dt, t or randn")
-    if cls.state and cls.update is None and not cls.is_boundary():
-        raise TypeError(f"{cls.__name__} has state but no update()")
+        old = REGISTRY[cls.type_name]
+        if (old.__module__, old.__qualname__) != (cls.__module__, cls.__qualname__):
+            raise TypeError(f"block type '{cls.type_name}' registered twice "
+                            f"({old.__module__}.{old.__qualname__} and "
+                            f"{cls.__module__}.{cls.__qualname__})")
+    problems = [] if cls.is_boundary() else _kernel_problems(cls)
+    if problems:
+        KERNEL_PROBLEMS[cls.type_name] = problems
+    else:
+        KERNEL_PROBLEMS.pop(cls.type_name, None)
     REGISTRY[cls.type_name] = cls
     return cls
+
+
+def load_plugin(spec: str) -> str:
+    """Import a block module (a module on sys.path, or a path to a .py file); its name.
+
+    Raises GraphError with one located line when it cannot be imported.
+    """
+    spec = spec.strip()
+    path = Path(spec)
+    try:
+        if spec.endswith(".py") or os.sep in spec:
+            if not path.is_file():
+                raise GraphError([Problem("--plugin", None, f"'{spec}': no such file")])
+            name = path.stem
+            if name in PLUGINS:
+                return name
+            mod_spec = importlib.util.spec_from_file_location(f"blocks_plugin_{name}", path)
+            module = importlib.util.module_from_spec(mod_spec)
+            sys.modules[mod_spec.name] = module
+            mod_spec.loader.exec_module(module)
+            PLUGINS[name] = str(path)
+            return name
+        if spec in PLUGINS:
+            return spec
+        importlib.import_module(spec)
+        PLUGINS[spec] = "module"
+        return spec
+    except GraphError:
+        raise
+    except ModuleNotFoundError as exc:
+        raise GraphError([Problem("--plugin", None, f"'{spec}': no module named "
+                                                    f"'{exc.name}' (a module on sys.path or a "
+                                                    "path to a .py file)")]) from None
+    except Exception as exc:  # a plugin's own bug: located at the plugin, no traceback
+        tb = exc.__traceback__
+        while tb is not None and tb.tb_next is not None:
+            tb = tb.tb_next
+        where = f"{tb.tb_frame.f_code.co_filename}:{tb.tb_lineno}: " if tb else ""
+        raise GraphError([Problem("--plugin", None, f"'{spec}' failed to import: {where}"
+                                                    f"{type(exc).__name__}: {exc}")]) from None
+
+
+def load_plugins(specs: list[str] | tuple[str, ...] = ()) -> list[str]:
+    """Load ``--plugin`` values and the ``BLOCKS_PLUGINS`` variable (os.pathsep-separated)."""
+    registry()
+    env = [s for s in os.environ.get(PLUGIN_ENV, "").split(os.pathsep) if s.strip()]
+    return [load_plugin(s) for s in [*env, *specs]]
 
 
 def registry() -> dict[str, type[Block]]:
@@ -158,6 +319,11 @@ def registry() -> dict[str, type[Block]]:
         _ENTRY_POINTS_LOADED = True
         from . import stdlib  # noqa: F401  (registers on import)
 
+        PLUGINS["std"] = "entry point"
         for ep in entry_points(group=ENTRY_POINT_GROUP):
-            ep.load()
+            try:
+                ep.load()
+                PLUGINS[ep.name] = "entry point"
+            except Exception as exc:  # a broken plugin must not break unrelated graphs
+                PLUGIN_PROBLEMS[ep.name] = f"{type(exc).__name__}: {exc}"
     return REGISTRY

@@ -1,9 +1,11 @@
-"""Compiled mode: one fused step function generated from the blocks' kernels.
+"""Compiled mode: the plan rendered as one fused step function.
 
-Lanes are unrolled into scalars, parameters become literals, states and delay lines are
-indexed in one float64 array, and nothing in the loop is a dict or a Python object. The source
-is written to a cache file so numba (when importable) can cache its machine code between runs;
-without numba the same source runs as plain Python.
+Lanes are unrolled into scalars, states and delay lines are slots of ``S``, parameters and
+weights slots of ``P`` (runtime values: one compilation serves every parameter value), and
+nothing in the loop is a dict or a Python object. Generated names come from indices only, so
+no text of a graph file ever reaches the source. The source is written to a cache file so numba
+(when importable) can cache its machine code between runs; without numba the same source runs
+as plain Python.
 """
 
 from __future__ import annotations
@@ -12,26 +14,25 @@ import hashlib
 import importlib.util
 import math
 import os
-import re
 import sys
+import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from .kernel import inline
-from .plan import Plan, Ref, Term
+from .plan import Arg, Plan, Ref
 
 try:  # numba is optional: the generated source is plain Python either way
     import numba
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
 
+CACHE_ENV = "BLOCKS_CACHE"
+CACHE_NAME = "blocks"
 
-def _safe(text: str) -> str:
-    return re.sub(r"\W", "_", text)
 
-
-def _literal(value) -> str:
-    if isinstance(value, tuple | list):  # a table parameter: a tuple literal
-        return "(" + ", ".join(_literal(v) for v in value) + ",)"
+def _literal(value: float) -> str:
+    """A float literal (block-class constants such as an input's default, never user text)."""
     value = float(value)
     if math.isinf(value):
         return "math.inf" if value > 0 else "(-math.inf)"
@@ -41,15 +42,30 @@ def _literal(value) -> str:
 
 
 class _Names:
+    """Every generated name, built from indices: the one place names are made."""
+
     def __init__(self, plan: Plan):
-        self.plan = plan
-        self.index = {nid: i for i, nid in enumerate(plan.graph.nodes)}
+        self.node = {nid: i for i, nid in enumerate(plan.graph.nodes)}
+        self.port = {nid: {p: j for j, p in enumerate(n.cls.outputs)}
+                     for nid, n in plan.graph.nodes.items()}
+        self.inport = {nid: {p: j for j, p in enumerate(n.cls.inputs)}
+                       for nid, n in plan.graph.nodes.items()}
 
     def signal(self, ref: Ref) -> str:
         nid, port, lane = ref
-        return f"y{self.index[nid]}_{_safe(nid)}_{_safe(port)}_{lane}"
+        return f"y{self.node[nid]}_{self.port[nid][port]}_{lane}"
 
-    def ring(self, base: int) -> str:
+    def input(self, nid: str, port: str, lane: int) -> str:
+        return f"i{self.node[nid]}_{self.inport[nid][port]}_{lane}"
+
+    def state(self, nid: str, k: int, lane: int) -> str:
+        return f"x{self.node[nid]}_{k}_{lane}"
+
+    def prefix(self, which: str, nid: str, lane: int) -> str:
+        return f"{which[0]}{self.node[nid]}_{lane}_"
+
+    @staticmethod
+    def ring(base: int) -> str:
         return f"r{base}"
 
 
@@ -57,77 +73,52 @@ def generate_source(plan: Plan) -> str:
     names = _Names(plan)
     dt = plan.graph.dt
     buf_args = "".join(f", B{b}o, B{b}i" for b in range(len(plan.boundary)))
-    lines = [f"def step(n, t, S, W, wrow, REC, rrow{buf_args}):"]
+    lines = [f"def step(n, t, S, P, W, wrow, REC, rrow{buf_args}):"]
     body: list[str] = []
-
-    def term_expr(term: Term) -> str:
-        v = names.ring(term.ring) if term.ring is not None else names.signal(term.src)
-        return v if term.weight == 1.0 else f"{v} * {_literal(term.weight)}"
-
-    def input_expr(nid: str, port: str, lane: int) -> str:
-        terms = plan.inputs_of(nid, port, lane)
-        if not terms:
-            default = plan.node(nid).cls.inputs[port].default
-            return _literal(0.0 if default is None else default)
-        return " + ".join(term_expr(t) for t in terms)
-
-    def kernel_args(nid: str, which: str, lane: int) -> dict[str, str]:
-        node = plan.node(nid)
-        cls = node.cls
-        args = {}
-        for name in cls.kernel_args(which):
-            if name in cls.inputs:
-                var = f"i{names.index[nid]}_{_safe(name)}_{lane}"
-                if var not in emitted_inputs:
-                    body.append(f"{var} = {input_expr(nid, name, lane)}")
-                    emitted_inputs.add(var)
-                args[name] = var
-            elif name in cls.state:
-                args[name] = f"S[{plan.state_index[(nid, name, lane)]}]"
-            elif name == "dt":
-                args[name] = _literal(dt)
-            elif name == "t":
-                args[name] = "t"
-            elif name == "randn":
-                args[name] = f"W[wrow, {plan.noise_col[(nid, lane)]}]"
-            else:
-                args[name] = _literal(getattr(node.params[lane], name))
-        return args
-
     emitted_inputs: set[str] = set()
-    for b, nid in enumerate(plan.boundary):
-        for ref, idx in plan.out_index.items():
-            if ref[0] == nid:
-                body.append(f"{names.signal(ref)} = B{b}o[{idx}]")
-    for e, _lane, base in plan.rings:
-        body.append(f"{names.ring(base)} = S[{base} + n % {e.delay_steps}]")
-    for nid in plan.fused:
-        cls = plan.node(nid).cls
-        body.append(f"# {nid}: {cls.type_name}")
-        for lane in range(plan.node(nid).lanes):
-            targets = [names.signal((nid, p, lane)) for p in cls.outputs]
-            prefix = f"k{names.index[nid]}_{lane}_"
-            body += inline(cls.output, kernel_args(nid, "output", lane), targets, prefix)
+
+    def input_expr(arg: Arg) -> str:
+        if not arg.terms:
+            return _literal(arg.default)
+        parts = []
+        for term in arg.terms:
+            v = names.ring(term.ring) if term.ring is not None else names.signal(term.src)
+            parts.append(f"{v} * P[{term.weight_slot}]")
+        return " + ".join(parts)
+
+    def render(name: str, arg: Arg, nid: str, lane: int) -> str:
+        if arg.kind == "input":
+            var = names.input(nid, name, lane)
+            if var not in emitted_inputs:
+                body.append(f"{var} = {input_expr(arg)}")
+                emitted_inputs.add(var)
+            return var
+        return {"state": f"S[{arg.index}]", "param": f"P[{arg.index}]", "dt": _literal(dt),
+                "t": "t", "randn": f"W[wrow, {arg.index}]"}[arg.kind]
+
+    def call_lines(call, targets: list[str]) -> list[str]:
+        args = {k: render(k, a, call.node, call.lane) for k, a in call.args.items()
+                if a.kind != "table"}
+        tables = {k: a.index for k, a in call.args.items() if a.kind == "table"}
+        fn = plan.kernel(call)
+        return inline(fn, args, targets, names.prefix(call.which, call.node, call.lane), tables)
+
+    for b, idx, ref in plan.boundary_reads:
+        body.append(f"{names.signal(ref)} = B{b}o[{idx}]")
+    for base, steps, _lane, _src in plan.rings:
+        body.append(f"{names.ring(base)} = S[{base} + n % {steps}]")
+    for call in plan.outputs:
+        body += call_lines(call, [names.signal(ref) for ref in call.targets])
     writes = []
-    for nid in plan.fused:
-        cls = plan.node(nid).cls
-        if cls.update is None:
-            continue
-        body.append(f"# {nid}: update")
-        for lane in range(plan.node(nid).lanes):
-            targets = [f"x{names.index[nid]}_{_safe(s)}_{lane}" for s in cls.state]
-            prefix = f"u{names.index[nid]}_{lane}_"
-            body += inline(cls.update, kernel_args(nid, "update", lane), targets, prefix)
-            writes += [f"S[{plan.state_index[(nid, s, lane)]}] = {tgt}"
-                       for s, tgt in zip(cls.state, targets, strict=True)]
+    for call in plan.updates:
+        targets = [names.state(call.node, k, call.lane) for k in range(len(call.targets))]
+        body += call_lines(call, targets)
+        writes += [f"S[{slot}] = {tgt}" for slot, tgt in zip(call.targets, targets, strict=True)]
     body += writes
-    for b, nid in enumerate(plan.boundary):
-        for (bid, port, lane), idx in plan.in_index.items():
-            if bid == nid:
-                body.append(f"B{b}i[{idx}] = {input_expr(nid, port, lane)}")
-    for e, lane, base in plan.rings:
-        src = names.signal((e.src, e.src_port, e.lane_src[lane]))
-        body.append(f"S[{base} + n % {e.delay_steps}] = {src}")
+    for b, idx, arg in plan.boundary_writes:
+        body.append(f"B{b}i[{idx}] = {input_expr(arg)}")
+    for base, steps, _lane, src in plan.rings:
+        body.append(f"S[{base} + n % {steps}] = {names.signal(src)}")
     for ref, col in plan.record_col.items():
         body.append(f"REC[rrow, {col}] = {names.signal(ref)}")
     body.append("return 0")
@@ -136,16 +127,30 @@ def generate_source(plan: Plan) -> str:
 
 
 def cache_dir() -> Path:
-    root = os.environ.get("BLOCKS_CACHE") or Path.home() / ".cache" / "oncilla-blocks"
+    root = os.environ.get(CACHE_ENV) or Path.home() / ".cache" / CACHE_NAME
     path = Path(root)
     path.mkdir(parents=True, exist_ok=True)
     return path
 
 
-def compile_step(plan: Plan, use_numba: bool = True):
-    """Return (step function, source, backend name)."""
+@dataclass
+class Compiled:
+    step: object            # the step function (a numba dispatcher, or plain Python)
+    source: str
+    backend: str            # 'numba' or 'python'
+    digest: str             # the structure key: one compilation per digest
+
+
+_LOADED: dict[tuple[str, bool], Compiled] = {}
+
+
+def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
+    """The fused step for the plan's structure (machine code cached on disk and in memory)."""
     source = generate_source(plan)
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
+    use_numba = use_numba and numba is not None
+    if (digest, use_numba) in _LOADED:
+        return _LOADED[(digest, use_numba)]
     path = cache_dir() / f"step_{digest}.py"
     if not path.exists():
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
@@ -158,6 +163,79 @@ def compile_step(plan: Plan, use_numba: bool = True):
         module = importlib.util.module_from_spec(spec)
         sys.modules[name] = module  # numba's cache re-imports the module by name
         spec.loader.exec_module(module)
-    if use_numba and numba is not None:
-        return numba.njit(cache=True, error_model="numpy")(module.step), source, "numba"
-    return module.step, source, "python"
+    if use_numba:
+        compiled = Compiled(numba.njit(cache=True, error_model="numpy")(module.step), source,
+                            "numba", digest)
+    else:
+        compiled = Compiled(module.step, source, "python", digest)
+    _LOADED[(digest, use_numba)] = compiled
+    return compiled
+
+
+def warm(dispatcher, *args) -> tuple[str, float]:
+    """Compile or load a numba dispatcher for these argument types: (how, seconds).
+
+    how: 'memory' (already in this process), 'hit' (loaded from the disk cache), 'miss'
+    (compiled now) or 'none' (plain Python, nothing to compile).
+    """
+    if numba is None or not hasattr(dispatcher, "stats"):
+        return "none", 0.0
+    sig = tuple(numba.typeof(a) for a in args)
+    if sig in dispatcher.overloads:
+        return "memory", 0.0
+    start = time.perf_counter()
+    hits = sum(dispatcher.stats.cache_hits.values())
+    dispatcher.compile(sig)
+    seconds = time.perf_counter() - start
+    return ("hit" if sum(dispatcher.stats.cache_hits.values()) > hits else "miss"), seconds
+
+
+def generate_driver(shapes: list[tuple[int, bool]], chunk: int) -> str:
+    """The compiled run loop: every boundary's LoopIO and the fused step, ``count`` steps.
+
+    Returns (steps done, index of the boundary that stopped or -1, its stop code).
+    """
+    params = ["n0", "k0", "count", "dt", "S", "P", "W", "REC"]
+    calls_read, calls_write, calls_check, bufs = [], [], [], []
+    for b, (n_args, external) in enumerate(shapes):
+        extra = "".join(f", A{b}_{j}" for j in range(n_args))
+        params += [f"B{b}o", f"B{b}i"]
+        params += [f"X{b}", f"X{b}a", f"X{b}b", f"R{b}"] if external else []
+        params += [f"A{b}_{j}" for j in range(n_args)]
+        bufs.append(f"B{b}o, B{b}i")
+        calls_read.append(f"        read{b}(B{b}o{extra})")
+        calls_write.append(f"        c = write{b}(B{b}i{extra})\n"
+                           f"        if c != 0:\n            return k + 1, {b}, c")
+        ext = f"        for _r in range(R{b}):\n            X{b}(X{b}a, X{b}b)\n"
+        calls_check.append((ext if external else "") + f"        c = check{b}({extra[2:]})\n"
+                           f"        if c != 0:\n            return k + 1, {b}, c")
+    buf_args = "".join(f", {b}" for b in bufs)
+    lines = [f"def drive({', '.join(params)}):",
+             "    for k in range(count):",
+             "        n = n0 + k",
+             *calls_read,
+             f"        step(n, n * dt, S, P, W, n % {chunk}, REC, k0 + k{buf_args})",
+             *calls_write,
+             *calls_check,
+             "    return count, -1, 0"]
+    return "\n".join(lines) + "\n"
+
+
+_DRIVERS: dict[tuple, object] = {}
+
+
+def compile_driver(step, loops: list, chunk: int):
+    """A numba run loop around ``step`` for these boundary LoopIOs (one per process and
+    shape: it calls external function pointers, which numba does not cache on disk)."""
+    key = (id(step), tuple((id(lp.read), id(lp.write), id(lp.check), len(lp.args))
+                           for lp in loops), chunk)
+    if key in _DRIVERS:
+        return _DRIVERS[key]
+    namespace: dict = {"step": step}
+    for b, lp in enumerate(loops):
+        namespace.update({f"read{b}": lp.read, f"write{b}": lp.write, f"check{b}": lp.check})
+    shapes = [(len(lp.args), lp.external is not None) for lp in loops]
+    exec(compile(generate_driver(shapes, chunk), "<blocks driver>", "exec"), namespace)
+    driver = numba.njit(error_model="numpy")(namespace["drive"])
+    _DRIVERS[key] = driver
+    return driver

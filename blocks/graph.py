@@ -16,7 +16,15 @@ from typing import Any
 import networkx as nx
 from pydantic import BaseModel, ValidationError
 
-from .block import Block, Port, registry
+from .block import (
+    KERNEL_PROBLEMS,
+    PLUGIN_ENV,
+    PLUGIN_PROBLEMS,
+    PLUGINS,
+    Block,
+    Port,
+    registry,
+)
 from .errors import GraphError, Problem, suggest
 from .loader import Resolved, Where, where_edge_key
 from .spec import parse_duration
@@ -117,6 +125,18 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
     return [_constant(value, constants, where, what, out)] * len(labels)
 
 
+def _plugin_hint(type_name: str, requires: list[str]) -> str:
+    """Which plugins are loaded, and which required one is missing, for an unknown type."""
+    missing = [r for r in requires if r not in PLUGINS]
+    if missing:
+        return f"; the graph needs plugin {missing[0]}: pass --plugin {missing[0]}"
+    broken = [f"{n} ({why})" for n, why in PLUGIN_PROBLEMS.items()]
+    text = f"; plugins loaded: {', '.join(PLUGINS)}"
+    if broken:
+        text += f"; failed to load: {', '.join(broken)}"
+    return text + "; see `blocks list`, or pass --plugin MODULE"
+
+
 def _relative_path(value: Any, where: Where) -> Any:
     """A string parameter starting with './' names a file beside the graph file that set it."""
     if isinstance(value, str) and value.startswith("./") and where[0] not in ("--set", ""):
@@ -138,7 +158,13 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
     cls = types.get(spec.type)
     if cls is None:
         out.add(where, f"node '{nid}': unknown block type '{spec.type}'"
-                       f"{suggest(spec.type, types)}; see `blocks list`")
+                       f"{suggest(spec.type, types)}{_plugin_hint(spec.type, g.requires)}")
+        return None
+    if spec.type in KERNEL_PROBLEMS:
+        for problem in KERNEL_PROBLEMS[spec.type]:
+            out.problems.append(problem)
+        out.add(where, f"node '{nid}': block type '{spec.type}' cannot be compiled (its "
+                       "kernel problems are listed above)")
         return None
     if isinstance(spec.lanes, int):
         if spec.lanes < 1:
@@ -259,6 +285,11 @@ def build(res: Resolved) -> Graph:
     except ValueError as exc:
         out.add((res.file, None), f"dt: {exc}")
         dt = 1e-3
+    registry()
+    for name in g.requires:
+        if name not in PLUGINS:
+            out.add((res.file, None), f"graph needs plugin {name}: pass --plugin {name} (or "
+                                      f"add it to ${PLUGIN_ENV})")
     nodes: dict[str, NodeInst] = {}
     for nid, spec in g.nodes.items():
         inst = _build_node(nid, spec, res, out)

@@ -1,10 +1,13 @@
 """Inline a block's scalar kernel into generated source by rewriting its AST.
 
-The kernel's arguments become the expressions given for them (signal variables or parameter
-literals), its locals get a unique prefix, and its final ``return`` becomes an assignment to
-the output (or next-state) variables. The rewritten code performs the same floating-point
-operations in the same order as calling the function, which is why the interpreted and the
-compiled modes agree bit for bit.
+The kernel's arguments become the expressions given for them (signal variables, state and
+parameter slots), table parameters become slices of the parameter array, its locals get a
+unique prefix, and its final ``return`` becomes an assignment to the output (or next-state)
+variables. The rewritten code performs the same floating-point operations in the same order
+as calling the function, which is why the interpreted and the compiled modes agree bit for bit.
+
+``check_kernel`` runs the same rewriting with placeholder arguments when a block registers,
+so a kernel the compiler cannot fuse is reported at its own file and line.
 """
 
 from __future__ import annotations
@@ -16,44 +19,123 @@ import textwrap
 from functools import cache
 
 ALLOWED_GLOBALS = {"math", "min", "max", "abs", "float", "int"}
+ALLOWED_CALLS = {"min", "max", "abs", "float", "int"}
+ALLOWED_WHAT = ("plain arithmetic, comparisons, 'x if c else y', assignments, 'if' blocks, "
+                "math.*, min, max, abs, float, int, numeric module constants and indexing of "
+                "table parameters, ending in one 'return'")
+_STATEMENTS = (ast.Assign, ast.AugAssign, ast.AnnAssign, ast.If, ast.Pass)
+_EXPRESSIONS = (ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call,
+                ast.Attribute, ast.Name, ast.Constant, ast.Subscript, ast.Tuple, ast.Load,
+                ast.Store, ast.operator, ast.unaryop, ast.boolop, ast.cmpop, ast.expr_context)
 
 
 class KernelError(TypeError):
-    pass
+    """A kernel the compiler cannot inline, with the file and line of the offending code."""
+
+    def __init__(self, message: str, file: str = "", line: int | None = None):
+        super().__init__(message)
+        self.message, self.file, self.line = message, file, line
+
+
+def _origin(fn) -> tuple[str, int]:
+    try:
+        return inspect.getsourcefile(fn) or "", inspect.getsourcelines(fn)[1]
+    except (OSError, TypeError):
+        return "", 0
+
+
+class _Source:
+    """A kernel's file and first line, to locate a node of its parsed body."""
+
+    def __init__(self, fn):
+        self.where = fn.__qualname__
+        self.file, self.first = _origin(fn)
+
+    def error(self, node, message: str) -> KernelError:
+        line = self.first + getattr(node, "lineno", 1) - 1 if self.first else None
+        return KernelError(f"{self.where}: {message}", self.file, line)
 
 
 @cache
 def parse_kernel(fn) -> ast.FunctionDef:
-    src = textwrap.dedent(inspect.getsource(fn))
-    tree = ast.parse(src)
+    src = _Source(fn)
+    try:
+        text = textwrap.dedent(inspect.getsource(fn))
+    except (OSError, TypeError) as exc:
+        raise KernelError(f"{src.where}: no source to inline ({exc})") from None
+    tree = ast.parse(text)
     func = tree.body[0]
-    if not isinstance(func, ast.FunctionDef):
-        raise KernelError(f"{fn.__qualname__}: not a plain function")
+    if isinstance(func, ast.ClassDef | ast.AsyncFunctionDef) or not isinstance(
+            func, ast.FunctionDef):
+        raise src.error(func, "a kernel must be a plain function")
+    if func.args.vararg or func.args.kwarg or func.args.kwonlyargs or func.args.defaults:
+        raise src.error(func, "a kernel takes plain named arguments only (no *args, "
+                              "**kwargs or defaults)")
     body = func.body
     if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
         body = body[1:]  # docstring
     if not body or not isinstance(body[-1], ast.Return) or body[-1].value is None:
-        raise KernelError(f"{fn.__qualname__}: a kernel must end with 'return <values>'")
+        raise src.error(body[-1] if body else func,
+                        "a kernel must end with 'return <values>'")
     for stmt in body[:-1]:
         for sub in ast.walk(stmt):
-            if isinstance(sub, ast.Return | ast.Yield | ast.YieldFrom | ast.Lambda |
-                          ast.FunctionDef | ast.Global | ast.Nonlocal | ast.Import):
-                raise KernelError(f"{fn.__qualname__}: only one final return and plain "
-                                  f"arithmetic are allowed, found {type(sub).__name__}")
+            if isinstance(sub, ast.Return):
+                raise src.error(sub, "returns early; a kernel has one final 'return' "
+                                     "(use 'x if c else y' instead)")
+            if not isinstance(sub, _STATEMENTS + _EXPRESSIONS) or isinstance(sub, ast.Tuple):
+                raise src.error(sub, f"uses {type(sub).__name__}, which kernels cannot; "
+                                     f"allowed: {ALLOWED_WHAT}")
+    for sub in ast.walk(body[-1].value):
+        if not isinstance(sub, _EXPRESSIONS):
+            raise src.error(sub, f"uses {type(sub).__name__}, which kernels cannot; "
+                                 f"allowed: {ALLOWED_WHAT}")
     func.body = body
     return func
 
 
 class _Rename(ast.NodeTransformer):
-    def __init__(self, args: dict[str, ast.expr], local_names: set[str], prefix: str, where,
-                 module_globals: dict):
-        self.args, self.local_names, self.prefix, self.where = args, local_names, prefix, where
-        self.module_globals = module_globals
+    def __init__(self, args: dict[str, ast.expr], tables: dict[str, int], local_names: set[str],
+                 prefix: str, src: _Source, module_globals: dict):
+        self.args, self.tables, self.local_names = args, tables, local_names
+        self.prefix, self.src, self.module_globals = prefix, src, module_globals
+
+    def visit_Subscript(self, node: ast.Subscript):
+        if isinstance(node.value, ast.Name) and node.value.id in self.tables:
+            index = self.visit(node.slice)
+            base = ast.Constant(self.tables[node.value.id])
+            return ast.copy_location(ast.Subscript(ast.Name("P", ast.Load()),
+                                                   ast.BinOp(base, ast.Add(), index), node.ctx),
+                                     node)
+        raise self.src.error(node, "indexes something that is not a table parameter")
+
+    def visit_Call(self, node: ast.Call):
+        func = node.func
+        is_math = (isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name)
+                   and func.value.id == "math")
+        if node.keywords or not (is_math or (isinstance(func, ast.Name)
+                                             and func.id in ALLOWED_CALLS)):
+            name = ast.unparse(func)
+            raise self.src.error(node, f"calls '{name}', which kernels cannot (only math.*, "
+                                       f"{', '.join(sorted(ALLOWED_CALLS))}, positional "
+                                       "arguments); inline the helper's arithmetic instead")
+        node.args = [self.visit(a) for a in node.args]
+        return node
+
+    def visit_Attribute(self, node: ast.Attribute):
+        if isinstance(node.value, ast.Name) and node.value.id == "math":
+            import math
+
+            if not hasattr(math, node.attr):
+                raise self.src.error(node, f"math has no '{node.attr}'")
+            return node
+        raise self.src.error(node, f"uses '{ast.unparse(node)}': kernels read math.* only")
 
     def visit_Name(self, node: ast.Name):
+        if node.id in self.tables:
+            raise self.src.error(node, f"table parameter '{node.id}' must be indexed")
         if node.id in self.args:
             if isinstance(node.ctx, ast.Store):
-                raise KernelError(f"{self.where}: assigns to its argument '{node.id}'")
+                raise self.src.error(node, f"assigns to its argument '{node.id}'")
             return copy.deepcopy(self.args[node.id])
         if node.id in self.local_names:
             return ast.copy_location(ast.Name(self.prefix + node.id, node.ctx), node)
@@ -61,25 +143,41 @@ class _Rename(ast.NodeTransformer):
         if isinstance(value, int | float) and not isinstance(value, bool):
             return ast.copy_location(ast.Constant(float(value)), node)  # a module constant
         if node.id not in ALLOWED_GLOBALS:
-            raise KernelError(f"{self.where}: uses '{node.id}', which kernels cannot see "
-                              f"(allowed: {sorted(ALLOWED_GLOBALS)} and numeric module constants)")
+            raise self.src.error(node, f"uses '{node.id}', which kernels cannot see (allowed: "
+                                       f"arguments, locals, {sorted(ALLOWED_GLOBALS)} and "
+                                       "numeric module constants)")
         return node
 
 
-def inline(fn, args: dict[str, str], targets: list[str], prefix: str) -> list[str]:
-    """Source lines computing ``targets`` from ``fn`` with its arguments replaced by ``args``."""
+def inline(fn, args: dict[str, str], targets: list[str], prefix: str,
+           tables: dict[str, int] | None = None) -> list[str]:
+    """Source lines computing ``targets`` from ``fn`` with its arguments replaced by ``args``.
+
+    ``tables`` maps a table parameter to its first slot in ``P``: ``tab[i]`` -> ``P[b + i]``.
+    """
     func = parse_kernel(fn)
-    where = fn.__qualname__
+    src = _Source(fn)
     arg_exprs = {name: ast.parse(expr, mode="eval").body for name, expr in args.items()}
     local_names = {n.id for stmt in func.body for n in ast.walk(stmt)
                    if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
-    renamer = _Rename(arg_exprs, local_names, prefix, where, fn.__globals__)
+    renamer = _Rename(arg_exprs, tables or {}, local_names, prefix, src, fn.__globals__)
     lines = [ast.unparse(renamer.visit(copy.deepcopy(stmt))) for stmt in func.body[:-1]]
-    value = renamer.visit(copy.deepcopy(func.body[-1].value))
+    ret = func.body[-1]
+    value = renamer.visit(copy.deepcopy(ret.value))
     if len(targets) > 1:
         if not isinstance(value, ast.Tuple) or len(value.elts) != len(targets):
-            raise KernelError(f"{where}: must return {len(targets)} values as a tuple")
+            got = len(value.elts) if isinstance(value, ast.Tuple) else 1
+            raise src.error(ret, f"returns {got} value(s), expected {len(targets)} as a tuple")
         lines += [f"{t} = {ast.unparse(v)}" for t, v in zip(targets, value.elts, strict=True)]
     else:
+        if isinstance(value, ast.Tuple):
+            raise src.error(ret, f"returns {len(value.elts)} values, expected 1")
         lines.append(f"{targets[0]} = {ast.unparse(value)}")
     return lines
+
+
+def check_kernel(fn, which: str, n_results: int, tables: set[str]) -> None:
+    """Inline ``fn`` with placeholder arguments; raises KernelError, located, on any defect."""
+    names = [a for a in inspect.signature(fn).parameters if a not in tables]
+    inline(fn, {a: f"a{i}" for i, a in enumerate(names)}, [f"r{i}" for i in range(n_results)],
+           f"{which}_", {t: 0 for t in tables})

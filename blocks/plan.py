@@ -1,34 +1,84 @@
-"""The execution plan shared by both modes: where every value lives and how inputs are formed.
+"""The execution plan: the single owner of every layout and every kernel binding.
 
-* Signals of fusable nodes are named ``node.port[lane]``; boundary outputs live in their
-  block's ``out_buffer``.
-* ``S`` (one float64 array) holds every block state and every delay line.
-* A delay line of k steps on an edge is a ring of k slots per destination lane: at step n the
-  consumer reads slot n % k (written at step n - k) and the source's current value is written
-  back to the same slot at the end of the step. Until it fills, it reads the edge's ``init``.
+Both backends only render what is decided here.
+
+* ``S`` (float64) holds every block state and every delay line. A delay line of k steps on an
+  edge is a ring of k slots per destination lane: at step n the consumer reads slot n % k
+  (written at step n - k) and the source's current value is written back to the same slot at
+  the end of the step. Until it fills, it reads the edge's ``init``.
+* ``P`` (float64) holds every value a kernel reads that is not a signal or a state: scalar
+  parameters, table parameters (contiguous slots) and edge weights. Values are runtime data:
+  a new value never changes the generated code, so one compilation serves every ``--set``.
+* Boundary buffers: a boundary block's outputs and inputs are flat float64 buffers, each
+  port's lanes contiguous, ports in declaration order (``port_layout``); blocks use named
+  views of them, never offsets.
 * ``W`` holds one standard normal draw per step for every lane of every block that asks for
   ``randn``; it is drawn from the run's seed in chunks, identically in both modes.
+
+A plan is made of ``Call``s (one kernel, one lane, its arguments bound to ``Arg``s) in the
+order the step runs them; signals are (node, port, lane) refs.
 """
 
 from __future__ import annotations
 
 import fnmatch
+import hashlib
 from dataclasses import dataclass, field
 
-from .block import Block
-from .graph import EdgeInst, Graph, NodeInst
+import numpy as np
+
+from .block import Block, Port
+from .graph import EdgeInst, Graph
 
 Ref = tuple[str, str, int]  # node, port, lane
 
 
-@dataclass
+def port_layout(ports: dict[str, Port], node_lanes: int) -> dict[str, slice]:
+    """Where each port's lanes sit in a boundary buffer: ports in order, lanes contiguous."""
+    layout, offset = {}, 0
+    for name, port in ports.items():
+        width = port.lanes or node_lanes
+        layout[name] = slice(offset, offset + width)
+        offset += width
+    return layout
+
+
+def buffer_size(layout: dict[str, slice]) -> int:
+    return max((s.stop for s in layout.values()), default=0)
+
+
+@dataclass(frozen=True)
 class Term:
     """One weighted edge into one lane of an input."""
 
     src: Ref
-    weight: float
-    ring: int | None   # S index of this lane's ring base, when delayed
+    weight_slot: int        # P index of the edge weight
+    ring: int | None        # S index of this lane's ring base, when delayed
     steps: int
+
+
+@dataclass(frozen=True)
+class Arg:
+    """Where one kernel argument comes from.
+
+    kind: 'input' (``terms`` summed, or ``default`` when unwired), 'state' (S[index]),
+    'param' (P[index]), 'table' (P[index:index + length]), 'dt', 't', 'randn' (W column).
+    """
+
+    kind: str
+    index: int = 0
+    length: int = 0
+    terms: tuple[Term, ...] = ()
+    default: float = 0.0
+
+
+@dataclass(frozen=True)
+class Call:
+    node: str
+    lane: int
+    which: str                  # 'output' or 'update'
+    args: dict[str, Arg]
+    targets: tuple              # output refs, or S indices of the next state
 
 
 @dataclass
@@ -38,25 +88,41 @@ class Plan:
     boundary: list[str]                 # boundary node ids
     state_index: dict[Ref, int] = field(default_factory=dict)
     state_init: list[float] = field(default_factory=list)
-    out_index: dict[Ref, int] = field(default_factory=dict)   # boundary output -> buffer index
-    in_index: dict[Ref, int] = field(default_factory=dict)    # boundary input -> buffer index
+    param_slots: dict[tuple[str, str, int], tuple[int, int]] = field(default_factory=dict)
+    weight_slot: dict[int, int] = field(default_factory=dict)   # edge position -> P index
+    n_params: int = 0
+    out_layout: dict[str, dict[str, slice]] = field(default_factory=dict)   # boundary outputs
+    in_layout: dict[str, dict[str, slice]] = field(default_factory=dict)    # boundary inputs
     noise_col: dict[tuple[str, int], int] = field(default_factory=dict)
-    rings: list[tuple[EdgeInst, int, int]] = field(default_factory=list)  # edge, lane, S base
+    rings: list[tuple[int, int, int, Ref]] = field(default_factory=list)  # base, steps, lane, src
+    outputs: list[Call] = field(default_factory=list)
+    updates: list[Call] = field(default_factory=list)
+    boundary_reads: list[tuple[int, int, Ref]] = field(default_factory=list)   # b, index, ref
+    boundary_writes: list[tuple[int, int, Arg]] = field(default_factory=list)  # b, index, arg
     record: list[tuple[str, str]] = field(default_factory=list)  # recorded node.port
     record_col: dict[Ref, int] = field(default_factory=dict)
-    _ring_base: dict = field(default_factory=dict)  # (edge id, lane) -> S index of its ring
+    _ring_base: dict[tuple[int, int], int] = field(default_factory=dict)  # (edge, lane) -> S
+    _rings_of: dict[int, list] = field(default_factory=dict)   # edge position -> its rings
 
-    def inputs_of(self, nid: str, port: str, lane: int) -> list[Term]:
-        terms = []
-        for e in self.graph.edges:
-            if e.dst == nid and e.dst_port == port:
-                ring = self._ring_base.get((id(e), lane))
-                terms.append(Term((e.src, e.src_port, e.lane_src[lane]), e.weight, ring,
-                                  e.delay_steps))
-        return terms
-
-    def node(self, nid: str) -> NodeInst:
+    def node(self, nid: str):
         return self.graph.nodes[nid]
+
+    def kernel(self, call: Call):
+        return getattr(self.node(call.node).cls, call.which)
+
+    def out_port_names(self, nid: str) -> dict[str, slice]:
+        return self.out_layout[nid]
+
+    def describe_input(self, nid: str, index: int) -> str:
+        """'hip_cmd[FL]' for a boundary input buffer index (for messages)."""
+        node = self.node(nid)
+        for name, sl in self.in_layout[nid].items():
+            if sl.start <= index < sl.stop:
+                lane = index - sl.start
+                port = node.cls.inputs[name]
+                labels = node.labels if port.lanes is None else None
+                return f"{name}[{labels[lane] if labels else lane}]"
+        return f"input {index}"
 
     @property
     def n_noise(self) -> int:
@@ -66,9 +132,73 @@ class Plan:
     def n_record(self) -> int:
         return len(self.record_col)
 
+    # -- runtime values ------------------------------------------------------------------
+    def param_vector(self, graph: Graph | None = None) -> np.ndarray:
+        """P for ``graph`` (default: the plan's own), which must have the plan's structure."""
+        graph = graph or self.graph
+        P = np.zeros(self.n_params)
+        for (nid, pname, lane), (slot, length) in self.param_slots.items():
+            value = getattr(graph.nodes[nid].params[lane], pname)
+            if length:
+                P[slot:slot + length] = np.asarray(value, dtype=np.float64)
+            else:
+                P[slot] = float(value)
+        for pos, slot in self.weight_slot.items():
+            P[slot] = graph.edges[pos].weight
+        return P
+
+    def state_vector(self, graph: Graph | None = None) -> np.ndarray:
+        """Initial S for ``graph``: block states from their params, rings at their init."""
+        graph = graph or self.graph
+        S = np.array(self.state_init, dtype=np.float64)
+        for (nid, sname, lane), idx in self.state_index.items():
+            init = graph.nodes[nid].cls.state[sname]
+            if isinstance(init, str):
+                S[idx] = float(getattr(graph.nodes[nid].params[lane], init))
+        for pos, e in enumerate(graph.edges):
+            for base, steps, _lane, _src in self._rings_of.get(pos, ()):
+                S[base:base + steps] = e.init
+        return S
+
 
 def signal_names(graph: Graph) -> list[str]:
     return [f"{nid}.{p}" for nid, n in graph.nodes.items() for p in n.cls.outputs]
+
+
+def _param_slot(plan: Plan, nid: str, pname: str, lane: int) -> Arg:
+    key = (nid, pname, lane)
+    if key not in plan.param_slots:
+        value = getattr(plan.node(nid).params[lane], pname)
+        length = len(value) if isinstance(value, tuple | list) else 0
+        plan.param_slots[key] = (plan.n_params, length)
+        plan.n_params += max(length, 1)
+    slot, length = plan.param_slots[key]
+    return Arg("table" if length else "param", slot, length)
+
+
+def _input_arg(plan: Plan, into: dict, nid: str, port: str, lane: int) -> Arg:
+    terms = tuple(Term((e.src, e.src_port, e.lane_src[lane]), plan.weight_slot[pos],
+                       plan._ring_base.get((pos, lane)), e.delay_steps)
+                  for pos, e in into.get((nid, port), ()))
+    default = plan.node(nid).cls.inputs[port].default
+    return Arg("input", terms=terms, default=0.0 if default is None else float(default))
+
+
+def _bind(plan: Plan, into: dict, nid: str, which: str, lane: int) -> dict[str, Arg]:
+    cls: type[Block] = plan.node(nid).cls
+    args = {}
+    for name in cls.kernel_args(which):
+        if name in cls.inputs:
+            args[name] = _input_arg(plan, into, nid, name, lane)
+        elif name in cls.state:
+            args[name] = Arg("state", plan.state_index[(nid, name, lane)])
+        elif name in ("dt", "t"):
+            args[name] = Arg(name)
+        elif name == "randn":
+            args[name] = Arg("randn", plan.noise_col[(nid, lane)])
+        else:
+            args[name] = _param_slot(plan, nid, name, lane)
+    return args
 
 
 def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -> Plan:
@@ -78,34 +208,57 @@ def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -
     for nid in fused:
         node = graph.nodes[nid]
         cls: type[Block] = node.cls
-        for sname, init in cls.state.items():
+        for sname in cls.state:
             for lane in range(node.lanes):
-                value = getattr(node.params[lane], init) if isinstance(init, str) else init
                 plan.state_index[(nid, sname, lane)] = len(plan.state_init)
-                plan.state_init.append(float(value))
+                plan.state_init.append(0.0)   # filled by state_vector
         needs_noise = "randn" in cls.kernel_args("output") + cls.kernel_args("update")
         for lane in range(node.lanes if needs_noise else 0):
             plan.noise_col[(nid, lane)] = len(plan.noise_col)
     for nid in boundary:
         node = graph.nodes[nid]
-        for table, ports in ((plan.out_index, node.cls.outputs), (plan.in_index,
-                                                                  node.cls.inputs)):
-            offset = 0
-            for pname, port in ports.items():
-                for lane in range(node.port_lanes(port)):
-                    table[(nid, pname, lane)] = offset
-                    offset += 1
-    for e in graph.edges:
+        plan.out_layout[nid] = port_layout(node.cls.outputs, node.lanes)
+        plan.in_layout[nid] = port_layout(node.cls.inputs, node.lanes)
+    into: dict[tuple[str, str], list[tuple[int, EdgeInst]]] = {}
+    for pos, e in enumerate(graph.edges):
+        into.setdefault((e.dst, e.dst_port), []).append((pos, e))
+        plan.weight_slot[pos] = plan.n_params
+        plan.n_params += 1
         if e.delay_steps:
-            for lane in range(len(e.lane_src)):
+            for lane, src_lane in enumerate(e.lane_src):
                 base = len(plan.state_init)
-                plan.state_init.extend([float(e.init)] * e.delay_steps)
-                plan._ring_base[(id(e), lane)] = base
-                plan.rings.append((e, lane, base))
+                plan.state_init.extend([0.0] * e.delay_steps)
+                plan._ring_base[(pos, lane)] = base
+                ring = (base, e.delay_steps, lane, (e.src, e.src_port, src_lane))
+                plan.rings.append(ring)
+                plan._rings_of.setdefault(pos, []).append(ring)
+    for b, nid in enumerate(boundary):
+        for port, sl in plan.out_layout[nid].items():
+            for lane in range(sl.stop - sl.start):
+                plan.boundary_reads.append((b, sl.start + lane, (nid, port, lane)))
+    for nid in fused:
+        cls = graph.nodes[nid].cls
+        for lane in range(graph.nodes[nid].lanes):
+            targets = tuple((nid, p, lane) for p in cls.outputs)
+            plan.outputs.append(Call(nid, lane, "output", _bind(plan, into, nid, "output", lane),
+                                     targets))
+    for nid in fused:
+        cls = graph.nodes[nid].cls
+        if cls.update is None:
+            continue
+        for lane in range(graph.nodes[nid].lanes):
+            targets = tuple(plan.state_index[(nid, s, lane)] for s in cls.state)
+            plan.updates.append(Call(nid, lane, "update", _bind(plan, into, nid, "update", lane),
+                                     targets))
+    for b, nid in enumerate(boundary):
+        for port, sl in plan.in_layout[nid].items():
+            for lane in range(sl.stop - sl.start):
+                plan.boundary_writes.append((b, sl.start + lane,
+                                             _input_arg(plan, into, nid, port, lane)))
+    plan.state_init = plan.state_vector().tolist()
     names = signal_names(graph)
     for pattern in record_patterns:
-        hits = [n for n in names if fnmatch.fnmatchcase(n, pattern)]
-        for name in hits:
+        for name in (n for n in names if fnmatch.fnmatchcase(n, pattern)):
             nid, port = name.split(".", 1)
             if (nid, port) in plan.record:
                 continue
@@ -114,6 +267,13 @@ def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -
             for lane in range(node.port_lanes(node.cls.outputs[port])):
                 plan.record_col[(nid, port, lane)] = len(plan.record_col)
     return plan
+
+
+def structure_key(plan: Plan) -> str:
+    """Identifies the plan's structure: equal keys share one compiled step and one layout."""
+    from .compile import generate_source
+
+    return hashlib.sha256(generate_source(plan).encode()).hexdigest()[:16]
 
 
 def unmatched_patterns(graph: Graph, patterns) -> list[str]:

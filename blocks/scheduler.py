@@ -1,9 +1,14 @@
 """Stepping a graph: reset(seed), then one control step at a time, in either mode.
 
-Per control step n (t = n * dt): every boundary block ``read()``s its outputs; the controller
-step (fused or interpreted) computes all outputs in topological order, updates every state,
-writes the boundary inputs, pushes the delay lines and records; every boundary block then
-``advance()``s (a plant applies its commands and steps its physics ``substeps`` times).
+Per control step n (t = n * dt): every boundary block reads its outputs; the controller step
+(fused or interpreted) computes all outputs in topological order, updates every state, writes
+the boundary inputs, pushes the delay lines and records; every boundary block then advances
+(a plant applies its commands and steps its physics).
+
+In compiled mode, when every boundary block offers its per-step work as compiled functions
+(``LoopIO``), the whole loop runs in machine code in chunks of ``NOISE_CHUNK`` steps; Python
+only refills the noise draws and handles signals between chunks. Otherwise Python calls each
+boundary block's ``read``/``advance`` around the step.
 """
 
 from __future__ import annotations
@@ -13,12 +18,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .compile import compile_step
+from .compile import compile_driver, compile_step, numba, warm
+from .errors import GraphError, Problem
 from .graph import Graph
 from .interpret import InterpretedStep
-from .plan import make_plan
+from .plan import Plan, make_plan
 
 NOISE_CHUNK = 4096
+MAX_TRACE_BYTES = 4 * 2**30   # recorded signals live in memory until the run is written
 
 
 @dataclass
@@ -36,69 +43,174 @@ class RunResult:
 
 
 class Simulator:
+    """A graph made runnable: one compiled step per structure, parameters as runtime values."""
+
     def __init__(self, graph: Graph, mode: str = "compiled", record=(), use_numba: bool = True):
         if mode not in ("compiled", "interpreted"):
             raise ValueError(f"mode must be compiled or interpreted, not {mode!r}")
-        self.graph = graph
         self.mode = mode
-        self.plan = make_plan(graph, record)
+        self.plan: Plan = make_plan(graph, record)
+        self.timing: dict[str, float | str] = {}
+        if mode == "compiled":
+            compiled = compile_step(self.plan, use_numba)
+            self.step_fn, self.source, self.backend = (compiled.step, compiled.source,
+                                                       compiled.backend)
+            self.structure = compiled.digest
+        else:
+            self.step_fn, self.source, self.backend = InterpretedStep(self.plan), "", "python"
+            self.structure = ""
+        self._driver = None
+        self._use_driver = mode == "compiled" and self.backend == "numba"
+        self.set_graph(graph)
+
+    # -- parameters ----------------------------------------------------------------------
+    def set_graph(self, graph: Graph) -> None:
+        """Take parameters, weights, initial values and boundary settings from ``graph``,
+        which must have this simulator's structure; nothing is recompiled."""
+        if hasattr(self, "graph"):
+            other = make_plan(graph, [f"{n}.{p}" for n, p in self.plan.record])
+            key = compile_step(other, self.backend == "numba").digest \
+                if self.mode == "compiled" else None
+            if key != (self.structure or None) or other.n_params != self.plan.n_params:
+                raise ValueError("set_params: the new values change the graph's structure "
+                                 "(nodes, edges, lanes, delays or table sizes); build a new "
+                                 "Simulator")
+            self.close()
+        self.graph = graph
+        self.plan.graph = graph
+        self.P = self.plan.param_vector(graph)
+        self.state0 = self.plan.state_vector(graph)
         self.blocks = {nid: graph.nodes[nid].cls(graph.nodes[nid].params[0],
                                                   graph.nodes[nid].lanes, graph.dt)
                        for nid in self.plan.boundary}
-        if mode == "compiled":
-            self.step_fn, self.source, self.backend = compile_step(self.plan, use_numba)
-        else:
-            self.step_fn, self.source, self.backend = InterpretedStep(self.plan), "", "python"
         self._buffers = tuple(buf for nid in self.plan.boundary
                               for buf in (self.blocks[nid].out_buffer,
                                           self.blocks[nid].in_buffer))
+        self._loops = [b.loop_io() for b in self.blocks.values()]
+        self._driver = None
         self.reset(0)
 
+    def set_params(self, sets: list[str]) -> None:
+        """``--set`` overrides on the simulator's own graph, without recompiling."""
+        import copy
+
+        from .graph import build
+        from .loader import apply_sets
+
+        res = copy.deepcopy(self.graph.resolved)
+        apply_sets(res, list(sets))
+        self.set_graph(build(res))
+
+    # -- stepping ------------------------------------------------------------------------
     def reset(self, seed: int) -> None:
         """Initial states, empty delay lines, boundary blocks reset: bit-reproducible runs."""
         self.seed = int(seed)
-        self.S = np.array(self.plan.state_init, dtype=np.float64)
+        self.S = self.state0.copy()
         self.rng = np.random.default_rng(self.seed)
         self.W = np.zeros((NOISE_CHUNK, self.plan.n_noise))
         self.n = 0
         for i, block in enumerate(self.blocks.values()):
             block.reset(self.seed + 7919 * i)
 
+    def _record_buffer(self, steps: int) -> np.ndarray:
+        size = steps * self.plan.n_record * 8
+        if size > MAX_TRACE_BYTES:
+            raise GraphError([Problem("--duration", None,
+                                      f"recording {self.plan.n_record} signals for {steps} "
+                                      f"steps needs {size / 2**30:.1f} GiB (limit "
+                                      f"{MAX_TRACE_BYTES / 2**30:.0f} GiB); record fewer "
+                                      "signals (--record) or shorten the run")])
+        return np.full((steps, self.plan.n_record), np.nan)
+
+    def _driver_args(self, rec, k0: int, count: int) -> tuple:
+        args = [self.n, k0, count, self.graph.dt, self.S, self.P, self.W, rec]
+        for block, loop in zip(self.blocks.values(), self._loops, strict=True):
+            args += [block.out_buffer, block.in_buffer]
+            if loop.external is not None:
+                args += [loop.external, *loop.external_args, loop.repeats]
+            args += list(loop.args)
+        return tuple(args)
+
+    def prepare(self, steps: int = 1) -> dict:
+        """Compile (or load) everything the loop runs; returns how long each part took."""
+        rec = self._record_buffer(1)
+        how, step_s = "none", 0.0
+        if self.mode == "compiled":
+            how, step_s = warm(self.step_fn, 0, 0.0, self.S, self.P, self.W, 0, rec, 0,
+                               *self._buffers)
+        driver_s = 0.0
+        if self._use_driver and all(lp is not None for lp in self._loops) and self._loops:
+            start = time.perf_counter()
+            self._driver = compile_driver(self.step_fn, self._loops, NOISE_CHUNK)
+            warm(self._driver, *self._driver_args(rec, 0, 0))
+            driver_s = time.perf_counter() - start
+        self.timing = {"step_cache": how, "step_compile_s": step_s, "loop_compile_s": driver_s}
+        return self.timing
+
     def run(self, duration: float, stop_on_boundary: bool = True) -> RunResult:
         """Step for ``duration`` seconds; Ctrl-C and boundary stops keep what was recorded."""
         dt = self.graph.dt
         steps = int(round(duration / dt))
-        rec = np.full((steps, self.plan.n_record), np.nan)
-        blocks = list(self.blocks.values())
-        step, S, bufs = self.step_fn, self.S, self._buffers
+        rec = self._record_buffer(steps)
+        if not self.timing:
+            self.prepare()
+        for block in self.blocks.values():
+            block.begin(steps)
+        self._loops = [b.loop_io() for b in self.blocks.values()]   # begin may resize
         status, reason, done = "completed", "", 0
         start = time.perf_counter()
         try:
-            for k in range(steps):
-                n = self.n
-                wrow = n % NOISE_CHUNK
-                if wrow == 0 and self.plan.n_noise:
-                    self.W = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
-                for block in blocks:
-                    block.read()
-                step(n, n * dt, S, self.W, wrow, rec, k, *bufs)
-                done = k + 1
-                self.n = n + 1
-                for block in blocks:
-                    why = block.advance()
-                    if why and stop_on_boundary:
-                        status, reason = why, block.stop_reason
-                if status != "completed":
-                    break
+            if self._driver is not None and stop_on_boundary:
+                status, reason, done = self._run_compiled(rec, steps)
+            else:
+                status, reason, done = self._run_python(rec, steps, stop_on_boundary)
         except KeyboardInterrupt:
-            status, reason = "interrupted", "stopped by the user (Ctrl-C)"
+            status, reason = "interrupted", "stopped by the user (Ctrl-C or SIGTERM)"
+            done = self._done
         except (FloatingPointError, ZeroDivisionError, OverflowError, ValueError) as exc:
             status, reason = "error", f"{type(exc).__name__}: {exc}"
+            done = self._done
         wall = time.perf_counter() - start
         traces = self._traces(rec[:done])
         for nid, block in self.blocks.items():
             traces.update({f"{nid}.{k}": v for k, v in block.extra_traces().items()})
         return RunResult(status, reason, done, dt, traces, wall)
+
+    def _run_compiled(self, rec, steps: int) -> tuple[str, str, int]:
+        self._done = 0
+        blocks = list(self.blocks.values())
+        while self._done < steps:
+            wrow = self.n % NOISE_CHUNK
+            if wrow == 0 and self.plan.n_noise:
+                self.W[:] = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
+            count = min(steps - self._done, NOISE_CHUNK - wrow)
+            ran, who, code = self._driver(*self._driver_args(rec, self._done, count))
+            self._done += ran
+            self.n += ran
+            if who >= 0:
+                status = blocks[who].stop(code, self.n)
+                return status, blocks[who].stop_reason, self._done
+        return "completed", "", self._done
+
+    def _run_python(self, rec, steps: int, stop_on_boundary: bool) -> tuple[str, str, int]:
+        self._done = 0
+        blocks = list(self.blocks.values())
+        step, S, P, bufs, dt = self.step_fn, self.S, self.P, self._buffers, self.graph.dt
+        for k in range(steps):
+            n = self.n
+            wrow = n % NOISE_CHUNK
+            if wrow == 0 and self.plan.n_noise:
+                self.W[:] = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
+            for block in blocks:
+                block.read()
+            step(n, n * dt, S, P, self.W, wrow, rec, k, *bufs)
+            self._done = k + 1
+            self.n = n + 1
+            for block in blocks:
+                why = block.advance()
+                if why and stop_on_boundary:
+                    return why, block.stop_reason, self._done
+        return "completed", "", self._done
 
     def _traces(self, rec: np.ndarray) -> dict[str, np.ndarray]:
         out = {}
@@ -111,3 +223,6 @@ class Simulator:
     def close(self) -> None:
         for block in self.blocks.values():
             block.close()
+
+
+__all__ = ["NOISE_CHUNK", "RunResult", "Simulator", "numba"]

@@ -3,18 +3,28 @@
 Units at the ports: forces in N, angles in degrees, rates in deg/s. Legs are lanes in the
 order FL, FR, HL, HR. A run ends with status 'fell' when the trunk sinks below
 ``min_height``, tilts past ``max_tilt_deg`` or touches anything, and with 'error' when the
-physics state stops being finite.
+physics state stops being finite or a command is not finite.
+
+Each output port is filled from MuJoCo sensors named in ``SENSORS`` (or from the trunk frame,
+for pitch, roll and yaw) through index arrays built from the port views, so no offset is
+written by hand. The per-step work is three plain functions (``_read``, ``_write``,
+``_check``) that numba compiles; the scheduler runs them, the controller and ``mj_step`` in
+one compiled loop, and ``read``/``advance`` call the very same functions from Python.
 """
 
 from __future__ import annotations
 
+import ctypes
 import math
+from pathlib import Path
 
 import mujoco
+import numba
 import numpy as np
 from pydantic import Field
 
 from blocks import BoundaryBlock, Port, register
+from blocks.block import LoopIO
 
 from .terrain import TerrainParams, build_spec
 
@@ -66,6 +76,85 @@ def build_model(p: PlantParams) -> mujoco.MjModel:
     return model
 
 
+
+# output port -> (MuJoCo sensor per lane, or one sensor as wide as the port; scale)
+SENSORS = {
+    "foot_force": ([f"foot_{leg}" for leg in LEGS], 1.0),
+    "dorsum_force": ([f"dorsum_{leg}" for leg in LEGS], 1.0),
+    "hip": ([f"hip_{leg}" for leg in LEGS], DEG),
+    "knee": ([f"knee_{leg}" for leg in LEGS], DEG),
+    "acc": (["acc"], 1.0),
+    "gyro": (["gyro"], DEG),
+    "trunk_pos": (["trunk_pos"], 1.0),
+    "trunk_vel": (["trunk_vel"], 1.0),
+}
+ATTITUDE = ("pitch", "roll", "yaw")   # from the trunk frame, in this order
+COMMANDS = {"hip_cmd": "hip", "knee_cmd": "knee"}   # input port -> actuator prefix
+RAD = math.pi / 180.0
+
+# stop codes of _write/_check
+STOP_PHYSICS, STOP_HEIGHT, STOP_TILT, STOP_TOUCH, STOP_COMMAND = 1, 2, 3, 4, 100
+
+
+@numba.njit(cache=True)
+def _read(out, sensordata, src, dst, scale, xmat, trunk, att):
+    for j in range(src.shape[0]):
+        out[dst[j]] = sensordata[src[j]] * scale[j]
+    r6 = xmat[trunk, 6]
+    out[att[0]] = math.asin(max(-1.0, min(1.0, r6))) * DEG                      # nose up +
+    out[att[1]] = math.atan2(xmat[trunk, 7], xmat[trunk, 8]) * DEG              # left up +
+    out[att[2]] = math.atan2(xmat[trunk, 3], xmat[trunk, 0]) * DEG              # to the left +
+
+
+@numba.njit(cache=True)
+def _write(inp, ctrl, ctrl_idx, target, lag):
+    """target += lag (radians(command) - target): the servo's first-order lag."""
+    for j in range(inp.shape[0]):
+        if not math.isfinite(inp[j]):
+            return STOP_COMMAND + j
+    for j in range(inp.shape[0]):
+        target[j] += (inp[j] * RAD - target[j]) * lag[0]
+        ctrl[ctrl_idx[j]] = target[j]
+    return 0
+
+
+@numba.njit(cache=True)
+def _check(qpos, xmat, trunk, sensordata, touch, warnings, limits, counters, log):
+    """Fall and physics checks after a step, and the replay log every counters[2] steps."""
+    counters[0] += 1
+    if counters[2] > 0 and counters[0] % counters[2] == 0 and counters[1] < log.shape[0]:
+        log[counters[1], :] = qpos
+        counters[1] += 1
+    if warnings[BADQACC] > 0 or not math.isfinite(qpos[2]):
+        return STOP_PHYSICS
+    if qpos[2] < limits[0]:
+        return STOP_HEIGHT
+    pitch = math.degrees(math.asin(max(-1.0, min(1.0, xmat[trunk, 6]))))
+    roll = math.degrees(math.atan2(xmat[trunk, 7], xmat[trunk, 8]))
+    if abs(pitch) > limits[1] or abs(roll) > limits[1]:
+        return STOP_TILT
+    if sensordata[touch] > 0.0:
+        return STOP_TOUCH
+    return 0
+
+
+BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+def _mj_step_pointer():
+    """MuJoCo's own mj_step as a ctypes function, for the compiled loop."""
+    lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
+    if lib is None:  # pragma: no cover - other platforms
+        return None
+    fn = ctypes.CDLL(str(lib)).mj_step
+    fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+    fn.restype = None
+    return fn
+
+
+MJ_STEP = _mj_step_pointer()
+
+
 @register
 class OncillaPlant(BoundaryBlock):
     """The Oncilla-like quadruped on a terrain, stepped by MuJoCo."""
@@ -80,7 +169,8 @@ class OncillaPlant(BoundaryBlock):
         "knee": Port(unit="deg", range=(60.0, 100.0), lanes=4, doc="knee flexion, + shorter"),
         "pitch": Port(unit="deg", range=(-10.0, 10.0), lanes=1, doc="body pitch, + nose up"),
         "roll": Port(unit="deg", range=(-10.0, 10.0), lanes=1, doc="body roll, + left up"),
-        "acc": Port(unit="m/s^2", range=(-30.0, 30.0), lanes=3, doc="accelerometer"),
+        "acc": Port(unit="m/s^2", range=(-30.0, 30.0), lanes=3,
+                    doc="accelerometer (x fore, y left, z up; ~9.81 on z at rest)"),
         "gyro": Port(unit="deg/s", range=(-500.0, 500.0), lanes=3, doc="gyroscope"),
         "yaw": Port(unit="deg", range=(-180.0, 180.0), lanes=1, private=True),
         "trunk_pos": Port(unit="m", range=(-10.0, 10.0), lanes=3, private=True),
@@ -97,34 +187,45 @@ class OncillaPlant(BoundaryBlock):
         self.model.opt.timestep = dt / params.substeps
         self.data = mujoco.MjData(self.model)
         m = self.model
-        sid = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_SENSOR, i): i for i in range(m.nsensor)}
-
-        def adr(name: str, width: int = 1) -> list[int]:
-            start = m.sensor_adr[sid[name]]
-            return list(range(start, start + width))
-
-        select, scale = [], []
-        for prefix, s in (("foot_", 1.0), ("dorsum_", 1.0), ("hip_", DEG), ("knee_", DEG)):
-            for leg in LEGS:
-                select += adr(prefix + leg)
-                scale.append(s)
-        self._head = len(select)                  # pitch, roll and yaw are written by hand
-        tail = adr("acc", 3) + adr("gyro", 3) + adr("trunk_pos", 3) + adr("trunk_vel", 3)
-        self._select = np.array(select + tail)
-        self._scale = np.array(scale + [1.0] * 3 + [DEG] * 3 + [1.0] * 6)
-        self._rest = np.r_[0:self._head, self._head + 3:len(self.out_buffer)]
+        src, dst, scale = [], [], []
+        for port, (sensors, s) in SENSORS.items():
+            adrs = [a for name in sensors for a in self._sensor_adr(name)]
+            slots = range(self.out_layout[port].start, self.out_layout[port].stop)
+            if len(adrs) != len(slots):
+                raise ValueError(f"port {port}: {len(slots)} lanes but sensors {sensors} "
+                                 f"give {len(adrs)} values")
+            src += adrs
+            dst += list(slots)
+            scale += [s] * len(adrs)
+        self._src, self._dst = np.array(src, dtype=np.int64), np.array(dst, dtype=np.int64)
+        self._scale = np.array(scale)
+        self._att = np.array([self.out_layout[a].start for a in ATTITUDE], dtype=np.int64)
         self._trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
-        self._touch = adr("trunk_touch")[0]
+        self._touch = self._sensor_adr("trunk_touch")[0]
         act = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i): i for i in range(m.nu)}
-        self._hip_act = np.array([act[f"hip_{leg}"] for leg in LEGS])
-        self._knee_act = np.array([act[f"knee_{leg}"] for leg in LEGS])
-        self._ctrl_idx = np.r_[self._hip_act, self._knee_act]
+        ctrl = np.zeros(len(self.in_buffer), dtype=np.int64)
+        for port, prefix in COMMANDS.items():
+            sl = self.in_layout[port]
+            ctrl[sl] = [act[f"{prefix}_{leg}"] for leg in LEGS]
+        self._ctrl_idx = ctrl
         # a servo follows its target through its own bandwidth, not at the control rate
-        self._lag = 1.0 - math.exp(-dt / params.servo_tau) if params.servo_tau > 0 else 1.0
+        lag = 1.0 - math.exp(-dt / params.servo_tau) if params.servo_tau > 0 else 1.0
+        self._lag = np.array([lag])
         self._target = np.zeros(len(self._ctrl_idx))
-        self._command = np.zeros(len(self._ctrl_idx))       # scratch buffers of the loop
-        self._gathered = np.zeros(len(self._select))
+        self._limits = np.array([params.min_height, params.max_tilt_deg])
+        # steps, log rows, log interval
+        self._counters = np.zeros(3, dtype=np.int64)
+        self._log = np.zeros((1, m.nq))
+        self._warnings = self.data.warning.number      # a view of mjData's warning counters
         self.status_time = None
+
+    def _sensor_adr(self, name: str) -> list[int]:
+        m = self.model
+        sid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)
+        if sid < 0:
+            raise ValueError(f"the model has no sensor '{name}'")
+        start = m.sensor_adr[sid]
+        return list(range(start, start + m.sensor_dim[sid]))
 
     # -- state -------------------------------------------------------------------------------
     def set_pose(self, hip_deg, knee_deg, height: float) -> None:
@@ -138,9 +239,10 @@ class OncillaPlant(BoundaryBlock):
             jk = m.joint(f"knee_{leg}")
             d.qpos[m.jnt_qposadr[jh.id]] = math.radians(hip + 0.5 * knee)
             d.qpos[m.jnt_qposadr[jk.id]] = math.radians(knee)
-        d.ctrl[self._hip_act] = np.radians(hip_deg)
-        d.ctrl[self._knee_act] = np.radians(knee_deg)
-        self._target = d.ctrl[self._ctrl_idx].copy()
+        self.inp["hip_cmd"][:] = hip_deg
+        self.inp["knee_cmd"][:] = knee_deg
+        d.ctrl[self._ctrl_idx] = self.in_buffer * RAD
+        self._target[:] = d.ctrl[self._ctrl_idx]
         mujoco.mj_forward(m, d)
 
     def reset(self, seed: int) -> None:
@@ -148,66 +250,98 @@ class OncillaPlant(BoundaryBlock):
         self.set_pose(p.hip0, p.knee0, p.start_height)
         self.stop_reason = ""
         self.status_time = None
-        self._log_every = max(1, round(1.0 / (self.params.replay_hz * self.dt))) \
-            if self.params.replay_hz else 0
-        self._steps = 0
-        self._qpos_log = [self.data.qpos.copy()]
+        every = max(1, round(1.0 / (p.replay_hz * self.dt))) if p.replay_hz else 0
+        self._counters[:] = (0, 0, every)
+        self.begin(0)
         self.read()
+
+    def begin(self, steps: int) -> None:
+        every = self._counters[2]
+        rows = (self._counters[0] + steps) // every + 1 if every else 1
+        if rows > len(self._log):   # keep what an earlier run() of this episode logged
+            log = np.zeros((rows, self.model.nq))
+            log[:len(self._log)] = self._log
+            self._log = log
+        if self._counters[0] == 0 and every:
+            self._log[0] = self.data.qpos
+            self._counters[1] = 1
 
     def read(self) -> None:
         d = self.data
-        out = self.out_buffer
-        np.take(d.sensordata, self._select, out=self._gathered)
-        np.multiply(self._gathered, self._scale, out=self._gathered)
-        out[self._rest] = self._gathered
-        R = d.xmat[self._trunk]
-        out[self._head] = math.asin(max(-1.0, min(1.0, R[6]))) * DEG          # nose up +
-        out[self._head + 1] = math.atan2(R[7], R[8]) * DEG                     # left up +
-        out[self._head + 2] = math.atan2(R[3], R[0]) * DEG                     # to the left +
+        _read(self.out_buffer, d.sensordata, self._src, self._dst, self._scale, d.xmat,
+              self._trunk, self._att)
 
     def advance(self) -> str:
         m, d = self.model, self.data
-        # target += lag * (radians(command) - target), without per-step temporaries
-        np.multiply(self.in_buffer, math.pi / 180.0, out=self._command)
-        self._command -= self._target
-        self._command *= self._lag
-        self._target += self._command
-        d.ctrl[self._ctrl_idx] = self._target
+        code = _write(self.in_buffer, d.ctrl, self._ctrl_idx, self._target, self._lag)
+        if code:
+            return self.stop(code, int(self._counters[0]))
         for _ in range(self.params.substeps):
             mujoco.mj_step(m, d)
-        self._steps += 1
-        if self._log_every and self._steps % self._log_every == 0:
-            self._qpos_log.append(d.qpos.copy())
-        return self._check()
+        code = _check(d.qpos, d.xmat, self._trunk, d.sensordata, self._touch, self._warnings,
+                      self._limits, self._counters, self._log)
+        return self.stop(code, int(self._counters[0])) if code else ""
+
+    def loop_io(self) -> LoopIO | None:
+        if MJ_STEP is None:
+            return None
+        d = self.data
+        # one argument list for the three functions: each takes what it needs by position
+        return LoopIO(read=_loop_read, write=_loop_write, check=_loop_check,
+                      args=(d.sensordata, self._src, self._dst, self._scale, d.xmat,
+                            self._trunk, self._att, d.ctrl, self._ctrl_idx, self._target,
+                            self._lag, d.qpos, self._touch, self._warnings, self._limits,
+                            self._counters, self._log),
+                      external=MJ_STEP, external_args=(self.model._address, d._address),
+                      repeats=self.params.substeps)
+
+    def stop(self, code: int, step: int) -> str:
+        d, p = self.data, self.params
+        self.status_time = d.time
+        if code >= STOP_COMMAND:
+            port = next(name for name, sl in self.in_layout.items()
+                        if sl.start <= code - STOP_COMMAND < sl.stop)
+            lane = code - STOP_COMMAND - self.in_layout[port].start
+            value = self.in_buffer[code - STOP_COMMAND]
+            self.stop_reason = (f"non-finite command {value} on {port}[{LEGS[lane]}] at step "
+                                f"{step}")
+            return "error"
+        if code == STOP_PHYSICS:
+            self.stop_reason = "physics state not finite (MuJoCo bad qacc)"
+            return "error"
+        R = d.xmat[self._trunk]
+        if code == STOP_HEIGHT:
+            self.stop_reason = f"trunk height {d.qpos[2]:.3f} m below {p.min_height} m"
+        elif code == STOP_TILT:
+            pitch = math.degrees(math.asin(max(-1.0, min(1.0, R[6]))))
+            roll = math.degrees(math.atan2(R[7], R[8]))
+            self.stop_reason = f"trunk tilted (pitch {pitch:.0f}, roll {roll:.0f} deg)"
+        else:
+            self.stop_reason = "trunk touched the ground"
+        return "fell"
 
     def extra_traces(self) -> dict[str, np.ndarray]:
         """The pose log for replay: qpos at ``replay_hz``, from t = 0."""
-        if not self._log_every:
+        every = int(self._counters[2])
+        if not every:
             return {}
-        qpos = np.array(self._qpos_log)
-        return {"replay_qpos": qpos,
-                "replay_t": np.arange(len(qpos)) * self._log_every * self.dt}
+        qpos = self._log[:int(self._counters[1])].copy()
+        return {"replay_qpos": qpos, "replay_t": np.arange(len(qpos)) * every * self.dt}
 
-    def _check(self) -> str:
-        d, p = self.data, self.params
-        if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number or not math.isfinite(d.qpos[2]):
-            self.stop_reason = "physics state not finite (MuJoCo bad qacc)"
-            return self._stop("error")
-        R = d.xmat[self._trunk]
-        height = d.qpos[2]
-        if height < p.min_height:
-            self.stop_reason = f"trunk height {height:.3f} m below {p.min_height} m"
-            return self._stop("fell")
-        pitch = math.degrees(math.asin(max(-1.0, min(1.0, R[6]))))
-        roll = math.degrees(math.atan2(R[7], R[8]))
-        if abs(pitch) > p.max_tilt_deg or abs(roll) > p.max_tilt_deg:
-            self.stop_reason = f"trunk tilted (pitch {pitch:.0f}, roll {roll:.0f} deg)"
-            return self._stop("fell")
-        if d.sensordata[self._touch] > 0.0:
-            self.stop_reason = "trunk touched the ground"
-            return self._stop("fell")
-        return ""
 
-    def _stop(self, status: str) -> str:
-        self.status_time = self.data.time
-        return status
+@numba.njit(cache=True)
+def _loop_read(out, sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target,
+               lag, qpos, touch, warnings, limits, counters, log):
+    _read(out, sensordata, src, dst, scale, xmat, trunk, att)
+
+
+@numba.njit(cache=True)
+def _loop_write(inp, sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target,
+                lag, qpos, touch, warnings, limits, counters, log):
+    return _write(inp, ctrl, ctrl_idx, target, lag)
+
+
+@numba.njit(cache=True)
+def _loop_check(sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target, lag,
+                qpos, touch, warnings, limits, counters, log):
+    return _check(qpos, xmat, trunk, sensordata, touch, warnings, limits, counters, log)
