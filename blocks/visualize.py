@@ -1,8 +1,9 @@
 """Graph diagrams: .dot (Graphviz), .mmd (Mermaid), .png/.svg (matplotlib, no Graphviz needed).
 
-Nodes are grouped by kind in columns (sensors/plant, interneurons, direct actions,
-motoneurons, CPGs, blends, outputs); excitatory edges are solid, inhibitory (negative weight
-or into an ``inh`` port) dashed red; delays are written on their edges.
+Nodes are grouped by kind (free text) in columns: in the order a domain package prefers
+(``prefer_kind_order``), then in order of first appearance; each kind gets a colour of the
+palette. Excitatory edges are solid, inhibitory ones (negative weight, or into a port
+declared ``inhibitory``) dashed red; delays are written on their edges.
 """
 
 from __future__ import annotations
@@ -12,15 +13,39 @@ from pathlib import Path
 
 from .graph import EdgeInst, Graph
 
-COLUMNS = {"plant": 0, "source": 0, "sensor": 0, "interneuron": 1, "math": 2,
-           "direct_action": 3, "cpg": 3, "motoneuron": 4, "blend": 5, "output": 6}
-COLORS = {"plant": "#9ecae1", "source": "#c6dbef", "sensor": "#c6dbef",
-          "interneuron": "#a1d99b", "math": "#e5e5e5", "direct_action": "#fdae6b",
-          "motoneuron": "#fc9272", "cpg": "#bcbddc", "blend": "#dadaeb", "output": "#fdd0a2"}
+PALETTE = ("#9ecae1", "#c6dbef", "#a1d99b", "#e5e5e5", "#fdae6b", "#bcbddc", "#fc9272",
+           "#dadaeb", "#fdd0a2", "#c7e9c0", "#fbb4ae", "#decbe4")
+_PREFERRED: list[list[str]] = []     # columns of kinds, as domain packages prefer them
 
 
-def inhibitory(e: EdgeInst) -> bool:
-    return e.weight < 0 or e.dst_port in ("inh", "inhibitory")
+def prefer_kind_order(columns: list[list[str]]) -> None:
+    """Declare diagram columns: each a list of kinds drawn in the same column, left to right."""
+    known = {k for col in _PREFERRED for k in col}
+    _PREFERRED.extend([k for k in col if k not in known] for col in columns)
+
+
+def _columns(graph: Graph) -> dict[str, int]:
+    """Kind -> column: preferred columns first, then other kinds in order of appearance."""
+    kinds = list(dict.fromkeys(graph.nodes[nid].cls.kind for nid in graph.order))
+    out: dict[str, int] = {}
+    used = [col for col in _PREFERRED if any(k in kinds for k in col)]
+    for i, col in enumerate(used):
+        out.update({k: i for k in col if k in kinds})
+    for kind in kinds:
+        if kind not in out:
+            out[kind] = max(out.values(), default=-1) + 1
+    return out
+
+
+def _colors(graph: Graph) -> dict[str, str]:
+    order = [k for col in _PREFERRED for k in col]
+    order += [k for k in dict.fromkeys(n.cls.kind for n in graph.nodes.values())
+              if k not in order]
+    return {k: PALETTE[i % len(PALETTE)] for i, k in enumerate(order)}
+
+
+def inhibitory(graph: Graph, e: EdgeInst) -> bool:
+    return e.weight < 0 or graph.nodes[e.dst].cls.inputs[e.dst_port].inhibitory
 
 
 def _edge_label(graph: Graph, e: EdgeInst) -> str:
@@ -35,6 +60,7 @@ def _edge_label(graph: Graph, e: EdgeInst) -> str:
 
 
 def to_dot(graph: Graph) -> str:
+    colors = _colors(graph)
     lines = ["digraph G {", "  rankdir=LR; node [shape=box, style=filled, fontname=Helvetica];"]
     by_kind: dict[str, list[str]] = {}
     for nid, n in graph.nodes.items():
@@ -45,10 +71,10 @@ def to_dot(graph: Graph) -> str:
             n = graph.nodes[nid]
             lanes = f" x{n.lanes}" if n.lanes > 1 else ""
             lines.append(f'    "{nid}" [label="{nid}\\n{n.cls.type_name}{lanes}", '
-                         f'fillcolor="{COLORS.get(kind, "#ffffff")}"];')
+                         f'fillcolor="{colors[kind]}"];')
         lines.append("  }")
     for e in graph.edges:
-        style = ', style=dashed, color="#c0392b", arrowhead=tee' if inhibitory(e) else ""
+        style = ', style=dashed, color="#c0392b", arrowhead=tee' if inhibitory(graph, e) else ""
         lines.append(f'  "{e.src}" -> "{e.dst}" [label="{_edge_label(graph, e)}"{style}];')
     lines.append("}")
     return "\n".join(lines) + "\n"
@@ -62,15 +88,16 @@ def to_mermaid(graph: Graph) -> str:
                   for nid, n in graph.nodes.items() if n.cls.kind == kind]
         lines.append("  end")
     for e in graph.edges:
-        arrow = "-.->" if inhibitory(e) else "-->"
+        arrow = "-.->" if inhibitory(graph, e) else "-->"
         lines.append(f"  {e.src} {arrow}|{_edge_label(graph, e)}| {e.dst}")
     return "\n".join(lines) + "\n"
 
 
 def _layout(graph: Graph) -> dict[str, tuple[float, float]]:
+    columns = _columns(graph)
     cols: dict[int, list[str]] = {}
     for nid in graph.order:
-        cols.setdefault(COLUMNS.get(graph.nodes[nid].cls.kind, 2), []).append(nid)
+        cols.setdefault(columns[graph.nodes[nid].cls.kind], []).append(nid)
     pos = {}
     for col, ids in cols.items():
         for row, nid in enumerate(ids):
@@ -86,6 +113,7 @@ def draw(graph: Graph, fmt: str) -> bytes:
     from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
     pos = _layout(graph)
+    colors = _colors(graph)
     xs = [p[0] for p in pos.values()]
     ys = [p[1] for p in pos.values()]
     fig, ax = plt.subplots(figsize=(2.2 * (max(xs) - min(xs) + 4) / 3 + 2,
@@ -97,7 +125,7 @@ def draw(graph: Graph, fmt: str) -> bytes:
         k = pairs.get(key, 0)
         pairs[key] = k + 1
         (x0, y0), (x1, y1) = pos[e.src], pos[e.dst]
-        inh = inhibitory(e)
+        inh = inhibitory(graph, e)
         rad = 0.15 + 0.12 * k if e.src != e.dst else 0.0
         start, end = (x0 + half_w, y0), (x1 - half_w, y1)
         if x1 < x0:  # feedback: leave from the bottom, arrive at the bottom, curve below
@@ -117,16 +145,14 @@ def draw(graph: Graph, fmt: str) -> bytes:
         n = graph.nodes[nid]
         ax.add_patch(FancyBboxPatch((x - half_w, y - half_h), 2 * half_w, 2 * half_h,
                                     boxstyle="round,pad=0.02",
-                                    fc=COLORS.get(n.cls.kind, "#ffffff"), ec="#333333",
+                                    fc=colors[n.cls.kind], ec="#333333",
                                     lw=0.8))
         lanes = f" ×{n.lanes}" if n.lanes > 1 else ""
         ax.text(x, y + 0.09, nid, ha="center", va="center", fontsize=8, weight="bold")
         ax.text(x, y - 0.17, n.cls.type_name + lanes, ha="center", va="center", fontsize=6)
-    present = {n.cls.kind for n in graph.nodes.values()}
     headings: dict[int, list[str]] = {}
-    for kind, col in COLUMNS.items():
-        if kind in present:
-            headings.setdefault(col, []).append(kind.replace("_", " "))
+    for kind, col in _columns(graph).items():
+        headings.setdefault(col, []).append(kind.replace("_", " "))
     for col, kinds in headings.items():
         ax.text(col * 3.0, max(ys) + 1.0, " / ".join(kinds), ha="center", fontsize=9,
                 style="italic", color="#444444")

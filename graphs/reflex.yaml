@@ -80,3 +80,7 @@ edges:
   - {from: stumbling.knee_rate, to: knee.zeta}
   - {from: hip.cmd, to: plant.hip_cmd}
   - {from: knee.cmd, to: plant.knee_cmd}
+# which signal plays which part in the reports and analyses (see `blocks list oncilla.plant`)
+roles: {contact: mu_gc.mu, aep: mu_aep.mu, pep: mu_pep.mu, load: mu_load.mu,
+        stance: stance.psi, swing: swing.psi, touchdown: touchdown.psi, liftoff: liftoff.psi,
+        hip_command: hip.cmd, knee_command: knee.cmd}

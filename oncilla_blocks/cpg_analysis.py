@@ -1,8 +1,9 @@
 """Learning the predictor from a passive run, and the hybrid analyses (Tables 7.5, 7.6).
 
-A passive run records ``cpg.phase`` and the four reflex motoneurons ``<mn>.psi`` with
-``mu_gc.mu`` (legs FL, FR, HL, HR as columns). The predictor bins each motoneuron by CPG phase
-(mean per bin), so it reproduces the reflex motoneurons as a function of phase (eq. 5.17).
+A passive run records the signals of the roles ``cpg_phase``, ``contact`` and the four
+motoneurons (legs FL, FR, HL, HR as columns; the graph's ``roles:`` name them). The predictor
+bins each motoneuron by CPG phase (mean per bin), so it reproduces the reflex motoneurons as a
+function of phase (eq. 5.17).
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def ground_contact(traces: dict[str, np.ndarray], dt: float) -> np.ndarray:
     (hysteresis 0.6/0.4, blips and gaps under 30 ms dropped)."""
     if "contact" in traces:
         return np.asarray(traces["contact"], dtype=bool)
-    return contact_from_force(traces["mu_gc.mu"], dt, Settings(contact_on_N=0.6,
+    return contact_from_force(traces["role.contact"], dt, Settings(contact_on_N=0.6,
                                                                contact_off_N=0.4))
 
 
@@ -97,12 +98,13 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     average): a sigma fixed across conditions locked the slow delayed gait and let the fast
     noisy one slip."""
     t = traces["t"]
-    for name in ("cpg.phase", "mu_gc.mu", *(f"{m}.psi" for m in MOTONEURONS)):
+    for name in ("role.cpg_phase", "role.contact", *(f"role.{m}" for m in MOTONEURONS)):
         if name not in traces:
-            raise AnalysisError(f"the run did not record '{name}'; record it with --record")
+            raise AnalysisError(f"the run has no signal for role '{name[5:]}'; declare it in "
+                                "the graph's roles: (see graphs/hybrid/base.yaml)")
     dt = float(t[1] - t[0])
     w = _window(t, start)
-    phase = traces["cpg.phase"][w]
+    phase = traces["role.cpg_phase"][w]
     legs, omega, corr = {}, {}, {}
     rc_periods = step_periods(ground_contact(traces, dt)[w], dt)
     for i, leg in enumerate(LEGS):
@@ -116,11 +118,11 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
         and contact.any() else float("nan")
     sigma = load_ratio * common / grf if np.isfinite(grf) and grf > 0 else 0.35
     for i, leg in enumerate(LEGS):
-        legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"{m}.psi"][w][:, i], bins,
+        legs[leg] = {m: bin_by_phase(phase[:, i], traces[f"role.{m}"][w][:, i], bins,
                                      smooth).round(5).tolist() for m in MOTONEURONS}
         omega[leg] = common
         corr[leg] = {m: correlation(np.array(legs[leg][m]), phase[:, i],
-                                    traces[f"{m}.psi"][w][:, i]) for m in MOTONEURONS}
+                                    traces[f"role.{m}"][w][:, i]) for m in MOTONEURONS}
     return {"format": "blocks.predictor/1", "bins": bins, "smooth": smooth,
             "window_start_s": start, "legs": legs,
             "omega_rad_s": omega, "omega_margin": margin,
@@ -142,7 +144,7 @@ def passive_report(traces: dict[str, np.ndarray], start: float = 10.0) -> str:
     dt = float(t[1] - t[0])
     w = _window(t, start)
     rc = step_periods(ground_contact(traces, dt)[w], dt)
-    cpg = cpg_periods(traces["cpg.phase"][w], dt)
+    cpg = cpg_periods(traces["role.cpg_phase"][w], dt)
     lines = ["| period (s) | " + " | ".join(LEGS) + " |", "|---|---|---|---|---|"]
     lines.append("| reflex step cycle (ours) | " + " | ".join(
         f"{p.mean():.3f}±{p.std():.3f}" for p in rc) + " |")
@@ -155,10 +157,11 @@ def passive_report(traces: dict[str, np.ndarray], start: float = 10.0) -> str:
     lines += ["", "| correlation Ψ_RC vs Ψ_CPG | " + " | ".join(LEGS) + " | thesis 7.6 |",
               "|---|---|---|---|---|---|"]
     for m in MOTONEURONS:
-        pred = traces.get(f"predictor.{m}")
+        pred = traces.get(f"role.predicted_{m}")
         if pred is None:
-            raise AnalysisError(f"the run did not record 'predictor.{m}'")
-        cells = [f"{np.corrcoef(pred[w][:, i], traces[f'{m}.psi'][w][:, i])[0, 1]:.3f}"
+            raise AnalysisError(f"the run has no signal for role 'predicted_{m}' (declare it "
+                                "in the graph's roles:)")
+        cells = [f"{np.corrcoef(pred[w][:, i], traces[f'role.{m}'][w][:, i])[0, 1]:.3f}"
                  for i in range(len(LEGS))]
         thesis = ", ".join(f"{v:.3f}" for v in THESIS_CORRELATION[m])
         lines.append(f"| {m} | " + " | ".join(cells) + f" | {thesis} |")

@@ -80,7 +80,8 @@ class Motoneuron(Block):
         inh0: float = Field(0.0, ge=0.0, description="initial xi-")
 
     inputs = {"exc": Port(unit="1", range=(0.0, 2.0), summing=True, doc="excitatory synapses"),
-              "inh": Port(unit="1", range=(0.0, 2.0), summing=True, doc="inhibitory synapses")}
+              "inh": Port(unit="1", range=(0.0, 2.0), summing=True, inhibitory=True,
+                          doc="inhibitory synapses")}
     outputs = {"psi": ACTIVITY}
     state = {"xp": "exc0", "xm": "inh0"}
 

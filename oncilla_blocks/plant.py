@@ -26,6 +26,7 @@ from pydantic import Field
 from blocks import BoundaryBlock, Port, register
 from blocks.block import LoopIO
 
+from .runfolder import PROFILE
 from .terrain import TerrainParams, build_spec
 
 LEGS = ("FL", "FR", "HL", "HR")
@@ -162,6 +163,7 @@ class OncillaPlant(BoundaryBlock):
     type_name = "oncilla.plant"
     kind = "plant"
     Params = PlantParams
+    profile = PROFILE
     outputs = {
         "foot_force": Port(unit="N", range=(0.0, 30.0), lanes=4, doc="foot pad touch (GRF)"),
         "dorsum_force": Port(unit="N", range=(0.0, 30.0), lanes=4, doc="dorsum paw touch"),

@@ -16,11 +16,10 @@ def _gl_backend() -> None:
 def _model_for_run(run_dir: Path):
     import yaml
 
-    from .plant import PlantParams, build_model
-    from .runfolder import PLANT_TYPE
+    from .plant import OncillaPlant, PlantParams, build_model
 
     resolved = yaml.safe_load((run_dir / "graph.resolved.yaml").read_text())
-    node = next(n for n in resolved["nodes"].values() if n["type"] == PLANT_TYPE)
+    node = next(n for n in resolved["nodes"].values() if n["type"] == OncillaPlant.type_name)
     params = dict(node.get("params", {}))
     constants = resolved.get("constants", {})
     for k, v in params.items():

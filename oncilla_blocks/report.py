@@ -71,23 +71,23 @@ def leg_traces(tr: dict, leg: str, out: Path, window) -> list[Path]:
 
     fig, axes = plt.subplots(4, 1, figsize=(10, 8), sharex=True)
     axes[0].plot(t[sel], get("hip"), label="hip θh (measured)")
-    if get("hip.cmd") is not None:
-        axes[0].plot(t[sel], get("hip.cmd"), "--", label="hip command")
+    if get("role.hip_command") is not None:
+        axes[0].plot(t[sel], get("role.hip_command"), "--", label="hip command")
     axes[0].set_ylabel("deg")
     axes[1].plot(t[sel], get("knee"), label="knee θk (measured)")
-    if get("knee.cmd") is not None:
-        axes[1].plot(t[sel], get("knee.cmd"), "--", label="knee command")
+    if get("role.knee_command") is not None:
+        axes[1].plot(t[sel], get("role.knee_command"), "--", label="knee command")
     axes[1].set_ylabel("deg")
-    for name, style in (("stance.psi", "--"), ("swing.psi", "-"), ("touchdown.psi", "--"),
-                        ("liftoff.psi", "-")):
-        v = get(name)
+    for name, style in (("stance", "--"), ("swing", "-"), ("touchdown", "--"),
+                        ("liftoff", "-")):
+        v = get(f"role.{name}")
         if v is not None:
-            axes[2].plot(t[sel], v, style, label="Ψ " + name.split(".")[0])
+            axes[2].plot(t[sel], v, style, label="Ψ " + name)
     axes[2].set_ylabel("Ψ")
-    for name in ("mu_gc.mu", "mu_aep.mu", "mu_pep.mu", "mu_load.mu"):
-        v = get(name)
+    for name, label in (("contact", "GC"), ("aep", "AEP"), ("pep", "PEP"), ("load", "Load")):
+        v = get(f"role.{name}")
         if v is not None:
-            axes[3].plot(t[sel], v, label="μ " + name.split(".")[0][3:].upper())
+            axes[3].plot(t[sel], v, label="μ " + label)
     axes[3].set_ylabel("μ")
     axes[3].set_xlabel("time (s)")
     for ax in axes:
@@ -111,8 +111,8 @@ def body_attitude(tr: dict, out: Path) -> list[Path]:
 
 def cpg_phase(tr: dict, out: Path, window) -> list[Path] | None:
     """CPG phase against mu_GC per leg (Fig. 7.14), for hybrid runs."""
-    phase = tr.get("cpg.phase")
-    gc = tr.get("mu_gc.mu")
+    phase = tr.get("role.cpg_phase")
+    gc = tr.get("role.contact")
     if phase is None or gc is None:
         return None
     t = tr["t"]

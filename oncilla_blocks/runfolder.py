@@ -1,19 +1,79 @@
-"""The run folder contract for Oncilla runs: standard trace names and metrics.json.
+"""The run folder contract for Oncilla runs: standard trace names, roles and metrics.json.
 
 traces.npz holds t; trunk_pos, trunk_rpy (deg), trunk_acc, trunk_gyro (N x 3); foot_force,
 contact, hip, knee (N x 4, legs FL FR HL HR); plus every recorded signal as ``node.port``.
+The graph's ``roles`` (written to run.json) say which recorded signal is the ground-contact
+interneuron, each motoneuron, each command and the CPG phase, for the report's figures and
+the CPG analyses.
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
+from blocks.atomic import write_json
+from blocks.profile import RunProfile
+
 from .analysis import AnalysisError, Settings, analyze, contact_from_force
 
-PLANT_TYPE = "oncilla.plant"
+# role -> what the signal is; a graph declares them (`roles:`), the report reads them
+ROLES = {
+    "contact": "ground-contact interneuron mu_GC (legs as lanes)",
+    "aep": "AEP interneuron", "pep": "PEP interneuron", "load": "load interneuron",
+    "stance": "stance motoneuron Psi", "swing": "swing motoneuron Psi",
+    "touchdown": "touchdown motoneuron Psi", "liftoff": "liftoff motoneuron Psi",
+    "hip_command": "hip position command [deg]", "knee_command": "knee position command [deg]",
+    "cpg_phase": "CPG phase [rad]",
+    "predicted_stance": "CPG prediction of the stance motoneuron",
+    "predicted_swing": "CPG prediction of the swing motoneuron",
+    "predicted_touchdown": "CPG prediction of the touchdown motoneuron",
+    "predicted_liftoff": "CPG prediction of the liftoff motoneuron",
+}
+
+
+def role_traces(traces: dict[str, np.ndarray], roles: dict[str, str]) -> dict[str, np.ndarray]:
+    """The recorded signal of every declared role, keyed by role."""
+    return {role: traces[sig] for role, sig in (roles or {}).items() if sig in traces}
+
+
+class OncillaProfile(RunProfile):
+    """Oncilla runs: the plant's ports under the contract's names, gait metrics and report."""
+
+    name = "oncilla"
+    roles = ROLES
+
+    def records(self, graph, nid: str) -> list[str]:
+        return [f"{nid}.*", *graph.resolved.spec.roles.values()]
+
+    def standard_traces(self, traces, nid, dt, steps):
+        return standard_traces(traces, nid, dt)
+
+    def analyze(self, run_dir, window=None):
+        from .report import write_report
+
+        run_dir = Path(run_dir)
+        run = json.loads((run_dir / "run.json").read_text())
+        tr = load_traces(run_dir)
+        s = Settings()
+        if window:
+            s.window_start_s, s.window_end_s = window
+        metrics = compute_metrics(tr, run, s)
+        write_json(run_dir / "metrics.json", metrics)
+        write_report(run_dir, tr, metrics, run)
+        return metrics
+
+
+    def render(self, run_dir, video):
+        from .render import render_run
+
+        return render_run(Path(run_dir), Path(video))
+
+
+PROFILE = OncillaProfile()
 
 
 def standard_traces(traces: dict[str, np.ndarray], plant: str, dt: float) -> dict[str, np.ndarray]:
@@ -57,5 +117,10 @@ def compute_metrics(traces: dict[str, np.ndarray], run: dict,
 
 
 def load_traces(run_dir: str | Path) -> dict[str, np.ndarray]:
+    """A run's traces, plus each role of run.json's ``roles`` as ``role.NAME`` (an alias)."""
     with np.load(Path(run_dir) / "traces.npz") as data:
-        return {k: data[k] for k in data.files}
+        traces = {k: data[k] for k in data.files}
+    run_json = Path(run_dir) / "run.json"
+    roles = json.loads(run_json.read_text()).get("roles", {}) if run_json.exists() else {}
+    traces.update({f"role.{k}": v for k, v in role_traces(traces, roles).items()})
+    return traces

@@ -5,23 +5,22 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from blocks.atomic import write_json, write_text
-from oncilla_blocks.analysis import LEGS, Settings
-from oncilla_blocks.report import write_report
-from oncilla_blocks.runfolder import compute_metrics, load_traces
+from blocks.atomic import write_text
+from oncilla_blocks.analysis import LEGS, AnalysisError
 
 
 def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None = None) -> dict:
+    """Metrics and report of a run folder, by the profile of the plant that made it."""
+    from blocks.block import registry
+
     run_dir = Path(run_dir)
     run = json.loads((run_dir / "run.json").read_text())
-    traces = load_traces(run_dir)
-    s = Settings()
-    if window:
-        s.window_start_s, s.window_end_s = window
-    metrics = compute_metrics(traces, run, s)
-    write_json(run_dir / "metrics.json", metrics)
-    write_report(run_dir, traces, metrics, run)
-    return metrics
+    cls = registry().get(run.get("boundary_type") or "")
+    profile = getattr(cls, "profile", None)
+    if profile is None:
+        raise AnalysisError(f"{run_dir}: the run has no plant with an analysis profile "
+                            f"(boundary type {run.get('boundary_type')!r})")
+    return profile.analyze(run_dir, window)
 
 
 def compare_rows(run_dirs: list[Path]) -> tuple[list[str], list[list[str]]]:

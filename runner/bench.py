@@ -42,26 +42,122 @@ def _time_sim(sim: Simulator, steps: int) -> float:
     sim.reset(0)
     sim.run(min(steps, 1000) * sim.graph.dt)  # warm up (and compile)
     sim.reset(0)
+    res = sim.run(steps * sim.graph.dt)
+    if res.steps < steps:
+        raise SystemExit(f"blocks bench: the run stopped after {res.steps} steps ({res.status}: "
+                         f"{res.reason}); bench a graph that runs {steps} steps")
+    return res.wall_s / steps * 1e6
+
+
+def _plant_of(sim: Simulator):
+    plants = [b for b in sim.blocks.values() if hasattr(b, "model") and hasattr(b, "data")]
+    if not plants:
+        raise SystemExit("blocks bench: the graph has no MuJoCo plant to compare with")
+    return plants[0]
+
+
+def _record_controls(sim: Simulator, steps: int) -> np.ndarray:
+    """The closed loop's own d.ctrl at every step, stepped from Python (not timed)."""
+    plant = _plant_of(sim)
+    sim.reset(0)
+    plant.begin(steps)
+    controls = np.zeros((steps, plant.model.nu))
+    rec = np.zeros((1, sim.plan.n_record))
+    for k in range(steps):
+        for block in sim.blocks.values():
+            block.read()
+        sim.step_fn(k, k * sim.graph.dt, sim.S, sim.P, sim.W, k % 4096, rec, 0, *sim._buffers)
+        for block in sim.blocks.values():
+            block.advance()
+        controls[k] = plant.data.ctrl
+    return controls
+
+
+def _replay(sim: Simulator, controls: np.ndarray) -> float:
+    """Bare mj_step on the same model, replaying the same controls: the loop's floor."""
+    import mujoco
+
+    plant = _plant_of(sim)
+    sim.reset(0)
+    m, d = plant.model, plant.data
+    ctrl, step = d.ctrl, mujoco.mj_step
     t0 = time.perf_counter()
-    sim.run(steps * sim.graph.dt, stop_on_boundary=False)
-    return (time.perf_counter() - t0) / steps * 1e6
+    for u in controls:
+        ctrl[:] = u
+        step(m, d)
+    return (time.perf_counter() - t0) / len(controls) * 1e6
 
 
 def _plant_alone(graph, steps: int) -> float:
-    """The graph's own plant, read and advanced with held commands: the loop's floor."""
+    """The graph's own plant, read and advanced from Python with held commands."""
     nid = next(n for n in graph.nodes.values() if n.cls.is_boundary())
     plant = nid.cls(nid.params[0], nid.lanes, graph.dt)
     plant.reset(0)
-    plant.in_buffer[:] = np.r_[np.array(plant.params.hip0), np.array(plant.params.knee0)]
+    plant.begin(2 * steps)
     for _ in range(min(steps, 1000)):
         plant.read()
         plant.advance()
     plant.reset(0)
+    plant.begin(steps)
     t0 = time.perf_counter()
     for _ in range(steps):
         plant.read()
         plant.advance()
     return (time.perf_counter() - t0) / steps * 1e6
+
+
+_COMPILE_PROBE = """
+import sys, time, json
+t0 = time.perf_counter()
+from blocks import Simulator, load
+sim = Simulator(load(sys.argv[1]))
+t1 = time.perf_counter()
+timing = sim.prepare()
+print(json.dumps({"import_build_s": t1 - t0, **timing}))
+"""
+
+
+def _compile_times(graph_path: str) -> tuple[dict, dict]:
+    """Compile the graph's step in a fresh process with an empty cache, then load it from
+    that cache in another: (miss, hit) timings."""
+    import json
+    import os
+    import subprocess
+    import sys
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="blocks-bench-") as cache:
+        env = {**os.environ, "BLOCKS_CACHE": cache}
+        out = []
+        for _ in range(2):
+            proc = subprocess.run([sys.executable, "-c", _COMPILE_PROBE, graph_path], env=env,
+                                  capture_output=True, text=True, check=True)
+            out.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    return out[0], out[1]
+
+
+def _bench_graph(path: str, steps: int) -> None:
+    from blocks import load
+
+    miss, hit = _compile_times(path)
+    print(f"{path}: step compile {miss['step_compile_s']:.2f} s (cache {miss['step_cache']}), "
+          f"cache-hit load {hit['step_compile_s']:.3f} s (cache {hit['step_cache']}); run loop "
+          f"compile {hit['loop_compile_s']:.2f} s per process")
+    sim = Simulator(load(path), mode="compiled")
+    sim.prepare()
+    controls = _record_controls(sim, steps)
+    # interleaved repeats, medians quoted: one slow repeat (a busy core) does not decide
+    loops, replays, alones = [], [], []
+    for _ in range(5):
+        loops.append(_time_sim(sim, steps))
+        replays.append(_replay(sim, controls))
+        alones.append(_plant_alone(sim.graph, steps))
+    loop, replay, alone = (float(np.median(v)) for v in (loops, replays, alones))
+    how = "compiled loop" if sim._driver is not None else "Python loop"
+    print(f"{path}: closed loop {loop:.1f} us/step ({sim.backend}, {how}); bare mj_step "
+          f"replaying its controls {replay:.1f} us/step: ratio {loop / replay:.3f}x; plant "
+          f"alone (read + advance from Python) {alone:.1f} us/step (medians of 5 interleaved "
+          "repeats)")
 
 
 def bench(args) -> int:
@@ -83,18 +179,7 @@ def bench(args) -> int:
               f"(timestep {m.opt.timestep * 1e3:g} ms)")
         return 0
     if args.graph:
-        from blocks import load
-
-        graph = load(args.graph)
-        sim = Simulator(graph, mode="compiled")
-        # interleaved repeats, medians quoted: one slow repeat (a busy core) does not decide
-        loops, alones = [], []
-        for _ in range(3):
-            loops.append(_time_sim(sim, steps))
-            alones.append(_plant_alone(graph, steps))
-        loop, alone = float(np.median(loops)), float(np.median(alones))
-        print(f"{args.graph}: closed loop {loop:.1f} us/step ({sim.backend}), plant alone "
-              f"{alone:.1f} us/step, ratio {loop / alone:.3f}x (medians of 3)")
+        _bench_graph(args.graph, steps)
         return 0
     graph = synthetic_graph()
     n_blocks = len(graph.nodes)

@@ -22,6 +22,7 @@ from blocks.atomic import write_json, write_npz, write_text
 from blocks.disturb import add_delay, add_noise
 from blocks.loader import apply_sets, resolved_yaml
 from blocks.plan import unmatched_patterns
+from blocks.profile import profile_of
 from blocks.spec import parse_duration
 
 
@@ -70,20 +71,14 @@ def _set_on_boundaries(res, key: str, value) -> None:
             node.params[key] = value
 
 
-def _plant_id(graph) -> str | None:
-    from oncilla_blocks.runfolder import PLANT_TYPE
-
-    return next((nid for nid, n in graph.nodes.items() if n.cls.type_name == PLANT_TYPE), None)
-
-
 def execute(opts: RunOptions) -> tuple[Path, dict]:
+    clock = time.perf_counter()
     res, graph = prepare(opts)
-    plant = _plant_id(graph)
-    patterns = list(opts.record) + ([f"{plant}.*"] if plant else [])
-    if plant:  # what the report's figures and the CPG analyses read, where the graph has it
-        defaults = ["*.psi", "mu_*.mu", "*.cmd", "cpg.phase", "predictor.*"]
-        patterns += [p for p in defaults if not unmatched_patterns(graph, [p])]
-    if not opts.record and not plant:
+    plant, profile = profile_of(graph)
+    patterns = list(opts.record)
+    if profile is not None:   # what the report's figures and analyses read
+        patterns += profile.records(graph, plant)
+    elif not opts.record:
         patterns = ["*"]
     missing = unmatched_patterns(graph, opts.record)
     if missing:
@@ -95,11 +90,15 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "graph.resolved.yaml", resolved_yaml(res))
     sim = Simulator(graph, mode=opts.mode, record=patterns)
+    timing = {"load_s": time.perf_counter() - clock}
+    compiled = sim.prepare()
     sim.reset(opts.seed)
     try:
         result = sim.run(opts.duration)
     finally:
         sim.close()
+    timing.update(compiled)
+    timing["simulate_s"] = result.wall_s
     run = {
         "graph": opts.graph, "status": result.status, "reason": result.reason,
         "fall_time_s": result.duration_s if result.status == "fell" else None,
@@ -108,25 +107,29 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
         "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
         "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
             resolved_yaml(res).encode()).hexdigest(),
+        "structure": sim.structure,
+        "boundary": plant, "boundary_type": graph.nodes[plant].cls.type_name if plant else None,
+        "roles": dict(res.spec.roles),
         "git_revision": _git_revision(), "python": platform.python_version(),
         "versions": {p: version(p) for p in ("numpy", "mujoco", "pydantic", "networkx")},
-        "files": res.files,
+        "files": res.files, "timing": timing,
     }
     traces = dict(result.traces)
-    if plant:
-        from oncilla_blocks.runfolder import standard_traces
-
-        traces.update(standard_traces(result.traces, plant, graph.dt))
+    if profile is not None:
+        traces.update(profile.standard_traces(result.traces, plant, graph.dt, result.steps))
     else:
         traces["t"] = np.arange(result.steps) * graph.dt
+    start = time.perf_counter()
     write_npz(out / "traces.npz", traces)
     write_json(out / "run.json", run)
-    if plant:
-        from .analyze import analyze_run
-
-        analyze_run(out)
+    timing["write_s"] = time.perf_counter() - start
+    if profile is not None:
+        start = time.perf_counter()
+        profile.analyze(out)
+        timing["analyze_and_report_s"] = time.perf_counter() - start
         if opts.video:
-            from oncilla_blocks.render import render_run
-
-            render_run(out, out / "walk.mp4")
+            start = time.perf_counter()
+            profile.render(out, out / "walk.mp4")
+            timing["video_s"] = time.perf_counter() - start
+        write_json(out / "run.json", run)
     return out, run

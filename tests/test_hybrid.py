@@ -90,8 +90,8 @@ def _synthetic_passive(seconds=30.0, period=0.9):
 
     signals = {"stance": pulse(0.0, 0.7), "swing": pulse(0.72, 0.9),
                "touchdown": np.exp(-((x - 0.95) ** 2) / 0.002), "liftoff": 0.8 * pulse(0.68, 0.8)}
-    traces = {"t": t, "cpg.phase": cols, "mu_gc.mu": (x < 0.7).astype(float)}
-    traces.update({f"{m}.psi": v for m, v in signals.items()})
+    traces = {"t": t, "role.cpg_phase": cols, "role.contact": (x < 0.7).astype(float)}
+    traces.update({f"role.{m}": v for m, v in signals.items()})
     return traces
 
 

@@ -26,7 +26,8 @@ def _hold(plant: OncillaPlant, seconds: float, hip=None, knee=None) -> list[np.n
     outs = []
     for _ in range(int(seconds * 1000)):
         plant.read()
-        plant.in_buffer[:] = np.r_[hip, knee]
+        plant.inp["hip_cmd"][:] = hip
+        plant.inp["knee_cmd"][:] = knee
         status = plant.advance()
         outs.append(plant.out_buffer.copy())
         if status:
@@ -35,12 +36,7 @@ def _hold(plant: OncillaPlant, seconds: float, hip=None, knee=None) -> list[np.n
 
 
 def _port(plant: OncillaPlant, out: np.ndarray, name: str) -> np.ndarray:
-    offset = 0
-    for pname, port in plant.outputs.items():
-        if pname == name:
-            return out[offset:offset + port.lanes]
-        offset += port.lanes
-    raise KeyError(name)
+    return out[plant.out_layout[name]]
 
 
 def test_model_compiles_with_the_oncilla_mass_and_layout():
@@ -129,3 +125,81 @@ def test_open_loop_sine_trot_walks_forward_ten_seconds():
     x = res.traces["plant.trunk_pos"][:, 0]
     assert res.status == "completed"
     assert x[-1] - x[0] > 0.5
+
+
+# the source each output port claims to read: MuJoCo sensors by name, and a scale
+PORT_SOURCES = {
+    "foot_force": ([f"foot_{leg}" for leg in LEGS], 1.0),
+    "dorsum_force": ([f"dorsum_{leg}" for leg in LEGS], 1.0),
+    "hip": ([f"hip_{leg}" for leg in LEGS], 180 / math.pi),
+    "knee": ([f"knee_{leg}" for leg in LEGS], 180 / math.pi),
+    "acc": (["acc"], 1.0),
+    "gyro": (["gyro"], 180 / math.pi),
+    "trunk_pos": (["trunk_pos"], 1.0),
+    "trunk_vel": (["trunk_vel"], 1.0),
+}
+
+
+def _euler_deg(quat) -> tuple[float, float, float]:
+    """Pitch (nose up +), roll (left up +), yaw (left +) of a w-x-y-z quaternion."""
+    w, x, y, z = quat
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = -math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return math.degrees(pitch), math.degrees(roll), math.degrees(yaw)
+
+
+def test_every_output_port_reads_the_mujoco_sensor_of_its_name():
+    plant = _plant()
+    _hold(plant, 0.3, hip=[10.0, -5.0, 3.0, -8.0], knee=[70.0, 80.0, 75.0, 66.0])
+    d = plant.data
+    d.qvel[3:6] = (0.2, -0.3, 0.5)        # make the gyro read something on every axis
+    mujoco.mj_forward(plant.model, d)
+    plant.read()
+    covered = set()
+    for port, (sensors, scale) in PORT_SOURCES.items():
+        expected = np.concatenate([d.sensor(name).data for name in sensors]) * scale
+        np.testing.assert_allclose(plant.out[port], expected, rtol=0, atol=1e-12, err_msg=port)
+        covered.add(port)
+    pitch, roll, yaw = _euler_deg(d.qpos[3:7])
+    for port, value in (("pitch", pitch), ("roll", roll), ("yaw", yaw)):
+        assert plant.out[port][0] == pytest.approx(value, abs=1e-9), port
+        covered.add(port)
+    assert covered == set(plant.outputs)
+
+
+def test_at_rest_acc_reads_gravity_up_and_gyro_and_attitude_zero():
+    plant = _plant()
+    outs = _hold(plant, 2.0)
+    rest = np.array(outs[-500:])
+    acc = rest[:, plant.out_layout["acc"]].mean(axis=0)
+    gyro = rest[:, plant.out_layout["gyro"]].mean(axis=0)
+    np.testing.assert_allclose(acc, (0.0, 0.0, G), atol=0.15)
+    np.testing.assert_allclose(gyro, (0.0, 0.0, 0.0), atol=0.5)
+    for port in ("pitch", "roll", "yaw"):
+        assert abs(rest[:, plant.out_layout[port]].mean()) < 1.0, port
+
+
+def test_yaw_follows_a_commanded_turn_of_the_trunk():
+    plant = _plant(hip0=[0.0] * 4, knee0=[65.0] * 4, start_height=0.4)
+    d = plant.data
+    d.qvel[5] = math.radians(90.0)         # turn left at 90 deg/s, in the air
+    yaws, gyro_z = [], []
+    for _ in range(300):
+        plant.read()
+        yaws.append(plant.out["yaw"][0])
+        gyro_z.append(plant.out["gyro"][2])
+        d.qvel[5] = math.radians(90.0)     # hold the turn against the legs' reaction
+        plant.advance()
+    assert yaws[-1] == pytest.approx(0.299 * 90.0, abs=3.0)
+    assert np.median(gyro_z) == pytest.approx(90.0, abs=5.0)
+
+
+def test_a_non_finite_command_stops_the_run_as_an_error_naming_the_port():
+    plant = _plant()
+    plant.read()
+    plant.inp["hip_cmd"][:] = plant.params.hip0
+    plant.inp["knee_cmd"][:] = plant.params.knee0
+    plant.inp["knee_cmd"][2] = math.nan
+    assert plant.advance() == "error"
+    assert "knee_cmd[HL]" in plant.stop_reason and "nan" in plant.stop_reason

@@ -37,3 +37,6 @@ edges:
   - {from: blend_swing.psi, to: hip.swing, name: drive_swing}
   - {from: blend_touchdown.psi, to: knee.touchdown, name: drive_touchdown}
   - {from: blend_liftoff.psi, to: knee.liftoff, name: drive_liftoff}
+roles: {cpg_phase: cpg.phase, predicted_stance: predictor.stance,
+        predicted_swing: predictor.swing, predicted_touchdown: predictor.touchdown,
+        predicted_liftoff: predictor.liftoff}

@@ -1,0 +1,43 @@
+"""Run profiles: what a boundary block type adds to a run beyond the signals it records.
+
+A boundary block class may set ``profile`` to a ``RunProfile``. The runner asks it which
+signals to record by default, how to name the standard traces of a run folder, which
+``roles`` a graph may declare (``roles: {contact: mu_gc.mu}``: which signal plays which part
+in the reports, so a report never guesses node names) and how to analyse a finished folder.
+The framework itself knows no plant, no leg and no report.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+class RunProfile:
+    """Defaults: record the boundary's own outputs, no standard traces, no analysis."""
+
+    name = "generic"
+    roles: dict[str, str] = {}        # role -> what the signal must be
+
+    def records(self, graph, nid: str) -> list[str]:
+        return [f"{nid}.*"]
+
+    def standard_traces(self, traces: dict[str, np.ndarray], nid: str, dt: float,
+                        steps: int) -> dict[str, np.ndarray]:
+        return {"t": np.arange(steps) * dt}
+
+    def analyze(self, run_dir: Path, window=None) -> dict | None:
+        return None
+
+    def render(self, run_dir: Path, video: Path) -> Path:
+        raise NotImplementedError(f"the {self.name} profile cannot render a video")
+
+
+def profile_of(graph) -> tuple[str | None, RunProfile | None]:
+    """The graph's first boundary node with a profile, and that profile."""
+    for nid, node in graph.nodes.items():
+        profile = getattr(node.cls, "profile", None)
+        if node.cls.is_boundary() and profile is not None:
+            return nid, profile
+    return None, None
