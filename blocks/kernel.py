@@ -115,9 +115,11 @@ class _Rename(ast.NodeTransformer):
         if node.keywords or not (is_math or (isinstance(func, ast.Name)
                                              and func.id in ALLOWED_CALLS)):
             name = ast.unparse(func)
+            hint = (f"use math.{func.attr} if it exists" if isinstance(func, ast.Attribute)
+                    else "inline the helper's arithmetic instead")
             raise self.src.error(node, f"calls '{name}', which kernels cannot (only math.*, "
                                        f"{', '.join(sorted(ALLOWED_CALLS))}, positional "
-                                       "arguments); inline the helper's arithmetic instead")
+                                       f"arguments); {hint}")
         node.args = [self.visit(a) for a in node.args]
         return node
 

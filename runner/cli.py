@@ -12,6 +12,7 @@ import sys
 os.environ.setdefault("MUJOCO_GL", "egl")
 from pathlib import Path
 
+from blocks.block import PLUGIN_ENV
 from blocks.errors import GraphError
 from oncilla_blocks.analysis import AnalysisError
 
@@ -282,12 +283,19 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("view", help="MuJoCo's interactive viewer on a model or a run")
     s.add_argument("target", nargs="?", default="flat")
     s.set_defaults(fn=_cmd_view)
+    for s in sub.choices.values():   # every command may load graphs, so every one takes plugins
+        s.add_argument("--plugin", action="append", default=[], metavar="MODULE_OR_FILE",
+                       help="block module to load: a module on sys.path or a .py file; "
+                            f"repeatable (also ${PLUGIN_ENV}, {os.pathsep}-separated)")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        from blocks.block import load_plugins
+
+        load_plugins(args.plugin)
         return args.fn(args)
     except GraphError as exc:
         for problem in exc.problems:
