@@ -1,13 +1,17 @@
 """Resolved spec -> validated block graph (networkx), with every problem located.
 
-Checks, all reported together: unknown block type, port, lane set or lane map; parameters
-unknown or out of bounds (pydantic's message, located); dtype, lane or unit mismatch on an
-edge; inputs unconnected or driven twice; delays negative or not a whole number of steps;
-algebraic loops through feedthrough ports, printed as the chain of ports.
+Checks, all reported together: no nodes; unknown block type, port, lane set or lane map;
+lane counts out of range; parameters unknown, out of bounds (pydantic's message, located) or
+not finite (NaN and infinities are refused unless the parameter's Field declares
+``json_schema_extra={"allow_nonfinite": True}``); constants, weights and inits not finite;
+dtype, lane or unit mismatch on an edge; inputs unconnected or driven twice; delays negative,
+too long or not a whole number of steps; dt out of range; algebraic loops through
+feedthrough ports, printed as the chain of ports. Constants nothing uses are warnings.
 """
 
 from __future__ import annotations
 
+import contextlib
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,11 +29,16 @@ from .block import (
     Port,
     registry,
 )
-from .errors import GraphError, Problem, suggest
-from .loader import Resolved, Where, where_edge_key
-from .spec import parse_duration
+from .errors import GraphError, Problem, UserError, show, suggest
+from .loader import Resolved, Where, check_delay, where_edge_key
+from .spec import MAX_LANES, is_finite_number, parse_duration
 
 DELAY_TOLERANCE = 1e-6  # fraction of a step
+DT_MIN, DT_MAX = 1e-6, 1.0  # seconds
+MAX_DELAY_STEPS = 100_000   # control steps of one delay line
+MAX_NODES = 4096
+MAX_TOTAL_LANES = 16_384    # lanes of all nodes together (each is unrolled when compiled)
+MAX_DELAY_SLOTS = 10_000_000  # delay-line slots of all edges together (80 MB)
 
 
 @dataclass
@@ -74,6 +83,7 @@ class Graph:
     order: list[str]             # output phase order (topological on feedthrough edges)
     resolved: Resolved
     digraph: nx.DiGraph = field(repr=False, default_factory=nx.DiGraph)
+    warnings: list[Problem] = field(default_factory=list)  # likely mistakes, not errors
 
     def edges_into(self, node: str, port: str) -> list[EdgeInst]:
         return [e for e in self.edges if e.dst == node and e.dst_port == port]
@@ -82,19 +92,42 @@ class Graph:
 class _Collector:
     def __init__(self) -> None:
         self.problems: list[Problem] = []
+        self.used_constants: set[str] = set()
 
     def add(self, where: Where, message: str) -> None:
-        self.problems.append(Problem(where[0], where[1], message))
+        problem = Problem(where[0], where[1], message)
+        if problem not in self.problems:  # e.g. one bad predictor file read by every lane
+            self.problems.append(problem)
 
 
 def _constant(value: Any, constants: dict, where: Where, what: str, out: _Collector) -> Any:
     if isinstance(value, str) and value.startswith("$"):
         name = value[1:]
         if name not in constants:
-            out.add(where, f"{what}: unknown constant '{name}'{suggest(name, constants)}")
+            out.add(where, f"{what}: unknown constant {show(name)}{suggest(name, constants)}")
             return None
+        out.used_constants.add(name)
         return constants[name]
     return value
+
+
+def _nonfinite(value: Any) -> Any:
+    """The first NaN or infinite number in ``value`` (a number, a list or tuple of them, a
+    mapping), else None."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, float | int):
+        return None if is_finite_number(value) else value
+    if isinstance(value, list | tuple):
+        return next((v for v in map(_nonfinite, value) if v is not None), None)
+    if isinstance(value, dict):
+        return _nonfinite(list(value.values()))
+    return None
+
+
+def _allows_nonfinite(field_info) -> bool:
+    extra = field_info.json_schema_extra
+    return isinstance(extra, dict) and bool(extra.get("allow_nonfinite"))
 
 
 def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups: dict,
@@ -167,8 +200,8 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
                        "kernel problems are listed above)")
         return None
     if isinstance(spec.lanes, int):
-        if spec.lanes < 1:
-            out.add(where, f"node '{nid}': lanes must be at least 1")
+        if not 1 <= spec.lanes <= MAX_LANES:
+            out.add(where, f"node '{nid}': lanes must be 1 to {MAX_LANES}, got {spec.lanes}")
             return None
         labels = [str(i) for i in range(spec.lanes)] if spec.lanes > 1 else ["0"]
     elif spec.lanes in g.lanes:
@@ -201,13 +234,30 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
         try:
             params.append(cls.Params(**values))
         except ValidationError as exc:
+            lane_txt = f" lane {label}" if len(labels) > 1 else ""
             for err in exc.errors():
-                pname = str(err["loc"][0]) if err["loc"] else "?"
+                if not err["loc"]:  # the parameters together (a model validator)
+                    out.add(where, f"node '{nid}'{lane_txt}: {err['msg']}")
+                    continue
+                pname = str(err["loc"][0])
+                pwhere = res.param_where.get((nid, pname), where)
+                out.add(pwhere, f"node '{nid}' param {show(pname)}{lane_txt}: "
+                                f"{err['msg']} (got {show(err.get('input'))})")
+            return None
+        except UserError as exc:  # a file a parameter names is itself wrong: blame that file
+            out.add((exc.file or where[0], exc.line), exc.message)
+            return None
+    for pname, finfo in fields.items():
+        if _allows_nonfinite(finfo):
+            continue
+        for lane, label in enumerate(labels):
+            bad = _nonfinite(getattr(params[lane], pname))
+            if bad is not None:
                 pwhere = res.param_where.get((nid, pname), where)
                 lane_txt = f" lane {label}" if len(labels) > 1 else ""
-                out.add(pwhere, f"node '{nid}' param '{pname}'{lane_txt}: {err['msg']} "
-                                f"(got {err.get('input')!r})")
-            return None
+                out.add(pwhere, f"node '{nid}' param '{pname}'{lane_txt}: NaN and infinite "
+                                f"values are not allowed (got {show(bad)})")
+                return None
     return NodeInst(nid, cls, labels, params, where)
 
 
@@ -280,11 +330,24 @@ def build(res: Resolved) -> Graph:
     g = res.spec
     try:
         dt = parse_duration(g.dt)
-        if dt <= 0:
-            raise ValueError("dt must be positive")
+        if not DT_MIN <= dt <= DT_MAX:
+            raise ValueError(f"the control step must be {DT_MIN * 1e6:g} us to {DT_MAX:g} s, "
+                             f"got {dt:g} s")
     except ValueError as exc:
-        out.add((res.file, None), f"dt: {exc}")
+        out.add(res.key_where.get("dt", (res.file, 1)), f"dt: {exc}")
         dt = 1e-3
+    if not g.nodes:
+        out.add((res.file, 1), "the graph has no nodes; a graph file lists its blocks under "
+                               "'nodes:'")
+    if len(g.nodes) > MAX_NODES:
+        out.add((res.file, 1), f"the graph has {len(g.nodes)} nodes; the limit is {MAX_NODES}")
+        raise GraphError(out.problems)
+    for name, value in g.constants.items():
+        bad = _nonfinite(value)
+        if bad is not None:
+            out.add(res.const_where.get(name, (res.file, None)),
+                    f"constant {show(name)}: NaN and infinite values are not allowed "
+                    f"(got {show(bad)})")
     registry()
     for name in g.requires:
         if name not in PLUGINS:
@@ -295,6 +358,11 @@ def build(res: Resolved) -> Graph:
         inst = _build_node(nid, spec, res, out)
         if inst is not None:
             nodes[nid] = inst
+    total = sum(n.lanes for n in nodes.values())
+    if total > MAX_TOTAL_LANES:
+        out.add((res.file, 1), f"the graph has {total} lanes in all; the limit is "
+                               f"{MAX_TOTAL_LANES}")
+        raise GraphError(out.problems)
     edges: list[EdgeInst] = []
     attempted: set[tuple[str, str]] = set()  # inputs whose edge failed: not "unconnected"
     for i, edge in enumerate(g.edges):
@@ -317,11 +385,19 @@ def build(res: Resolved) -> Graph:
             out.add(where, f"{text}: unit mismatch, '{edge.from_}' is in {sport.unit} but "
                            f"'{edge.to}' expects {dport.unit}")
         try:
-            delay = parse_duration(edge.delay)
+            delay = check_delay(edge.delay)
         except ValueError as exc:
             out.add(where_edge_key(res, i, "delay"), f"{text}: delay: {exc}")
             continue
         steps = delay / dt
+        if steps > MAX_DELAY_STEPS:
+            out.add(where_edge_key(res, i, "delay"),
+                    f"{text}: delay of {steps:.0f} control steps; the limit is "
+                    f"{MAX_DELAY_STEPS} (dt = {dt * 1e3:g} ms)")
+            continue
+        if not is_finite_number(edge.init):
+            out.add(where_edge_key(res, i, "init"), f"{text}: init must be a finite number, "
+                                                    f"got {show(edge.init)}")
         if abs(steps - round(steps)) > DELAY_TOLERANCE:
             out.add(where_edge_key(res, i, "delay"),
                     f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
@@ -331,18 +407,28 @@ def build(res: Resolved) -> Graph:
                              where_edge_key(res, i, "map") if edge.map else where, out)
         if lane_src is None:
             continue
-        try:
-            weight = float(weight)
-        except (TypeError, ValueError):
-            out.add(where, f"{text}: weight must be a number, got {weight!r}")
+        if isinstance(weight, str):
+            with contextlib.suppress(ValueError):
+                weight = float(weight)  # a number given as text, e.g. '0.5'
+        if not is_finite_number(weight):
+            out.add(where_edge_key(res, i, "weight"),
+                    f"{text}: weight must be a finite number, got {show(weight)}")
             continue
+        weight = float(weight)
         edges.append(EdgeInst(snode.id, sname, dnode.id, dname, weight,
                               int(round(steps)), edge.init, lane_src, where, edge.name))
+    slots = sum(e.delay_steps * len(e.lane_src) for e in edges)
+    if slots > MAX_DELAY_SLOTS:
+        out.add((res.file, 1), f"the delay lines hold {slots} values in all; the limit is "
+                               f"{MAX_DELAY_SLOTS}")
     _check_inputs(nodes, edges, attempted, out)
     digraph, order = _order(nodes, edges, res, out)
     if out.problems:
         raise GraphError(out.problems)
-    return Graph(dt, nodes, edges, order, res, digraph)
+    warnings = [Problem(*res.const_where.get(name, (res.file, None)),
+                        f"constant {show(name)} is not used", warning=True)
+                for name in g.constants if name not in out.used_constants]
+    return Graph(dt, nodes, edges, order, res, digraph, warnings)
 
 
 def _check_inputs(nodes: dict[str, NodeInst], edges: list[EdgeInst], attempted: set,

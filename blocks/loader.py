@@ -22,9 +22,21 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from .errors import GraphError, Problem, suggest
-from .spec import EdgeSpec, GraphSpec, NodeSpec
-from .yamlsafe import LineDict, LineList, load_yaml
+from .errors import GraphError, Problem, show, suggest
+from .spec import (
+    MAX_LANES,
+    MAX_NAME,
+    EdgeSpec,
+    GraphSpec,
+    NodeSpec,
+    is_finite_number,
+    is_name,
+    parse_duration,
+)
+from .yamlsafe import LineDict, LineList, load_value, load_yaml
+
+MAX_EXTENDS = 16          # files in one extends chain
+MAX_DELAY_S = 10.0        # the longest transport delay an edge may have
 
 Where = tuple[str, int | None]
 
@@ -40,10 +52,16 @@ class Resolved:
     edge_where: list[Where] = field(default_factory=list)
     edge_key_lines: list[dict[str, int]] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
+    key_where: dict[str, Where] = field(default_factory=dict)       # top-level keys (dt, ...)
+    const_where: dict[str, Where] = field(default_factory=dict)     # constant name -> where
+    # a value set from the command line (--set, --sensor-delay): (edge index, key) -> where
+    edge_key_where: dict[tuple[int, str], Where] = field(default_factory=dict)
 
 
 def where_edge_key(res: Resolved, i: int, key: str) -> Where:
     """The line of one key of edge i (e.g. its 'map:'), else the edge's own line."""
+    if (i, key) in res.edge_key_where:
+        return res.edge_key_where[(i, key)]
     file, line = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
     lines = res.edge_key_lines[i] if i < len(res.edge_key_lines) else {}
     return file, lines.get(key, line)
@@ -76,10 +94,117 @@ _FIELD_NAMES = {
 }
 
 
-def _pydantic_problems(exc: ValidationError, raw: LineDict, file: str) -> list[Problem]:
+NAME_RULE = "a name is letters, digits and '_', not starting with a digit"
+
+
+def _is_label(value) -> bool:
+    """A lane label: a name, or the number of a numbered lane ('0', '1', ...)."""
+    return is_name(value) or (isinstance(value, str) and value.isascii() and value.isdigit()
+                              and len(value) <= 4)
+
+
+class _Names:
+    """Checks every name that reaches the plan (node ids, ports, lane sets, labels, groups,
+    maps, constants, edge names) on the raw file, where each one's line is known."""
+
+    def __init__(self, file: str):
+        self.file = file
+        self.problems: list[Problem] = []
+        self.covered: set[tuple] = set()  # locations reported here, not again by pydantic
+
+    def check(self, ok: bool, kind: str, value, line, loc: tuple, rule: str = NAME_RULE):
+        if ok:
+            return
+        if isinstance(value, str) and len(value) > MAX_NAME and rule.startswith(NAME_RULE):
+            rule = f"a name has at most {MAX_NAME} characters"
+        self.problems.append(Problem(self.file, line, f"{kind} {show(value)}: {rule}"))
+        self.covered.add(loc)
+
+    def keys(self, raw: LineDict, section: str, kind: str) -> LineDict | None:
+        sec = raw.get(section)
+        if not isinstance(sec, LineDict):
+            return None
+        for key in sec:
+            self.check(is_name(key), kind, key, sec.key_lines.get(key, sec.line),
+                       (section, key))
+        return sec
+
+    def labels(self, items, kind: str, loc: tuple, ok=_is_label) -> None:
+        if isinstance(items, LineList):
+            for i, label in enumerate(items):
+                self.check(ok(label), kind, label, items.item_lines[i], (*loc, i),
+                           NAME_RULE if ok is is_name else NAME_RULE + " (or a lane number)")
+
+    def ref(self, edge: LineDict, key: str, loc: tuple) -> None:
+        value = edge.get(key)
+        if not isinstance(value, str):
+            return
+        node, dot, port = value.partition(".")
+        line = edge.key_lines.get(key, edge.line)
+        if not dot:
+            self.check(False, f"edge {key}", value, line, loc, "expected node.port")
+        else:
+            self.check(is_name(node) and is_name(port), f"edge {key}", value, line, loc,
+                       "expected node.port, where " + NAME_RULE)
+
+
+def _name_problems(raw: LineDict, file: str) -> _Names:
+    names = _Names(file)
+    nodes = names.keys(raw, "nodes", "node id")
+    for nid, node in (nodes or {}).items():
+        if isinstance(node, LineDict) and isinstance(node.get("lanes"), str):
+            names.check(is_name(node["lanes"]), "lane set name", node["lanes"],
+                        node.key_lines.get("lanes"), ("nodes", nid, "lanes"))
+    names.keys(raw, "constants", "constant name")
+    lanes = names.keys(raw, "lanes", "lane set name")
+    for lname, labels in (lanes or {}).items():
+        names.labels(labels, "lane label", ("lanes", lname), ok=is_name)
+        if isinstance(labels, LineList):
+            line = lanes.key_lines.get(lname)
+            if len(labels) > MAX_LANES:
+                names.check(False, "lane set", lname, line, ("lanes", lname),
+                            f"it has {len(labels)} lanes; a lane set has 1 to {MAX_LANES}")
+            elif not labels:
+                names.check(False, "lane set", lname, line, ("lanes", lname),
+                            "it is empty; a lane set has at least one lane")
+            seen = set()
+            for i, label in enumerate(labels):
+                if isinstance(label, str) and label in seen:
+                    names.check(False, f"lane set {show(lname)}: lane", label,
+                                labels.item_lines[i], ("lanes", lname, i), "it appears twice")
+                seen.add(label) if isinstance(label, str) else None
+    groups = names.keys(raw, "groups", "group name")
+    for gname, members in (groups or {}).items():
+        names.labels(members, "lane label", ("groups", gname))
+    maps = names.keys(raw, "maps", "lane map name")
+    for mname, mapping in (maps or {}).items():
+        if isinstance(mapping, LineDict):
+            for dst, src in mapping.items():
+                line = mapping.key_lines.get(dst)
+                names.check(_is_label(dst), "lane label", dst, line, ("maps", mname, dst),
+                            NAME_RULE + " (or a lane number)")
+                names.check(_is_label(src), "lane label", src, line, ("maps", mname, dst),
+                            NAME_RULE + " (or a lane number)")
+    edges = raw.get("edges")
+    if isinstance(edges, LineList):
+        for i, edge in enumerate(edges):
+            if not isinstance(edge, LineDict):
+                continue
+            names.ref(edge, "from", ("edges", i, "from"))
+            names.ref(edge, "to", ("edges", i, "to"))
+            if isinstance(edge.get("name"), str):
+                names.check(is_name(edge["name"]), "edge name", edge["name"],
+                            edge.key_lines.get("name", edge.line), ("edges", i, "name"))
+    return names
+
+
+def _pydantic_problems(exc: ValidationError, raw: LineDict, file: str,
+                       covered: set[tuple] = frozenset()) -> list[Problem]:
     problems = []
     for err in exc.errors():
         loc = tuple(err["loc"])
+        if (loc[:-1] if loc[-1:] == ("[key]",) else loc) in covered:
+            continue  # the name check already said what is wrong here
         where = ".".join(str(p) for p in loc)
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
@@ -97,10 +222,33 @@ def _pydantic_problems(exc: ValidationError, raw: LineDict, file: str) -> list[P
 
 def _load_one(path: Path) -> tuple[GraphSpec, LineDict]:
     raw = load_yaml(path)
+    names = _name_problems(raw, str(path))
     try:
-        return GraphSpec.model_validate(dict(raw)), raw
+        spec = GraphSpec.model_validate(dict(raw))
     except ValidationError as exc:
-        raise GraphError(_pydantic_problems(exc, raw, str(path))) from None
+        raise GraphError(names.problems + _pydantic_problems(exc, raw, str(path),
+                                                             names.covered)) from None
+    if names.problems:
+        raise GraphError(names.problems)
+    return spec, raw
+
+
+def _base_problem(base: Path, ref: str) -> str | None:
+    """Why ``extends: ref`` cannot be read (checked before the base is opened)."""
+    import os
+    import stat
+
+    try:
+        mode = os.stat(base).st_mode
+    except FileNotFoundError:
+        return f"extends: no such file {show(ref)}"
+    except (OSError, ValueError) as exc:
+        return f"extends: cannot read {show(ref)}: {getattr(exc, 'strerror', None) or exc}"
+    if stat.S_ISDIR(mode):
+        return f"extends: {show(ref)} is a folder; name a graph file"
+    if not stat.S_ISREG(mode):
+        return f"extends: {show(ref)} is not a regular file (a FIFO, device or socket)"
+    return None
 
 
 def _key_lines(raw: LineDict, i: int) -> dict[str, int]:
@@ -122,15 +270,21 @@ def resolve(path: str | Path, sets: list[str] | None = None,
         raise GraphError([Problem(str(path), None, f"'extends' forms a cycle: {cycle}")])
     spec, raw = _load_one(path)
     file = str(path)
-    if spec.extends:
+    if spec.extends is not None:
         base_path = real.parent / spec.extends
-        if not base_path.exists():
-            raise GraphError([Problem(file, _where_of(raw, "extends"),
-                                      f"extends: no such file '{spec.extends}'")])
+        why = _base_problem(base_path, spec.extends)
+        if why is None and len(_chain) + 1 >= MAX_EXTENDS:
+            why = f"extends: the chain of base files is longer than {MAX_EXTENDS}"
+        if why:
+            raise GraphError([Problem(file, _where_of(raw, "extends"), why)])
         res = resolve(base_path, None, (*_chain, real))
         _overlay(res, spec, raw, file)
     else:
         res = Resolved(spec=spec.model_copy(update={"extends": None}), file=file)
+        for name in spec.constants:
+            res.const_where[name] = (file, _where_of(raw, "constants", name))
+        if "dt" in spec.model_fields_set:
+            res.key_where["dt"] = (file, _where_of(raw, "dt"))
         for nid in spec.nodes:
             res.node_where[nid] = (file, _where_of(raw, "nodes", nid))
             for pname in (spec.nodes[nid].params if spec.nodes[nid] else {}):
@@ -161,6 +315,9 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
     for name in ("dt", "description"):
         if name in fields:
             setattr(base, name, getattr(spec, name))
+            res.key_where[name] = (file, _where_of(raw, name))
+    for name in spec.constants:
+        res.const_where[name] = (file, _where_of(raw, "constants", name))
     for name in ("constants", "lanes", "groups", "maps", "roles"):
         getattr(base, name).update(getattr(spec, name))
     base.requires += [r for r in spec.requires if r not in base.requires]
@@ -232,41 +389,87 @@ def _find_edge(edges: list[EdgeSpec], ref: str | None) -> int | None:
     return None
 
 
+_PARAM_VALUE = None
+
+
+def _param_value(value):
+    """``value`` as a graph file would give it (a scalar, a list, a mapping of lanes)."""
+    global _PARAM_VALUE
+    if _PARAM_VALUE is None:
+        from pydantic import TypeAdapter
+
+        from .spec import ParamValue
+
+        _PARAM_VALUE = TypeAdapter(ParamValue)
+    return _PARAM_VALUE.validate_python(value)
+
+
+def check_delay(value, dt: float | None = None) -> float:
+    """Seconds of a transport delay; ValueError unless finite, >= 0 and at most MAX_DELAY_S."""
+    seconds = parse_duration(value)
+    if seconds > MAX_DELAY_S:
+        raise ValueError(f"{seconds:g} s is longer than the longest delay, {MAX_DELAY_S:g} s")
+    return seconds
+
+
 def apply_sets(res: Resolved, sets: list[str]) -> None:
-    """``--set`` overrides: ``node.param=V``, ``edge_name.weight=V`` (or .delay), ``const=V``."""
+    """``--set`` overrides: ``node.param=V``, ``edge_name.weight=V`` (or .delay), ``const=V``.
+
+    Values are read as YAML (no tags, anchors or deep nesting) and checked as a graph file's
+    would be; a problem is blamed on --set."""
     spec = res.spec
     problems = []
     for item in sets:
         where = ("--set", None)
         if "=" not in item:
-            problems.append(Problem(*where, f"'{item}': expected KEY=VALUE"))
+            problems.append(Problem(*where, f"{show(item)}: expected KEY=VALUE"))
             continue
         key, text = item.split("=", 1)
-        try:
-            value = yaml.safe_load(text)
-        except yaml.YAMLError:
-            value = text
         head, _, tail = key.partition(".")
+        try:
+            value = load_value(text)
+            if not (tail and head not in spec.nodes):
+                value = _param_value(value)
+        except GraphError as exc:
+            problems.append(Problem(*where, f"{show(key)}: {exc.problems[0].message}"))
+            continue
+        except ValidationError:
+            problems.append(Problem(*where, f"{show(key)}: expected a number, a text, a list "
+                                            f"or a mapping of lanes, got {show(text)}"))
+            continue
         if not tail:
             if head not in spec.constants:
-                problems.append(Problem(*where, f"'{key}': no constant '{head}'"
+                problems.append(Problem(*where, f"{show(key)}: no constant {show(head)}"
                                                 f"{suggest(head, spec.constants)}; use "
                                                 "node.param=VALUE for a parameter"))
                 continue
             spec.constants[head] = value
+            res.const_where[head] = where
         elif head in spec.nodes:
             spec.nodes[head].params[tail] = value
             res.param_where[(head, tail)] = where
         elif (idx := _find_edge(spec.edges, head)) is not None:
             if tail not in ("weight", "delay"):
-                problems.append(Problem(*where, f"'{key}': an edge takes weight or delay"))
+                problems.append(Problem(*where, f"{show(key)}: an edge takes weight or delay"))
                 continue
-            if isinstance(value, int | float) and not isinstance(value, bool):
+            if tail == "delay":
+                try:
+                    check_delay(value)
+                except ValueError as exc:
+                    problems.append(Problem(*where, f"{show(key)}: {exc}"))
+                    continue
+            elif not (isinstance(value, str) and value.startswith("$")) and \
+                    not is_finite_number(value):
+                problems.append(Problem(*where, f"{show(key)}: a weight is a finite number or "
+                                                f"'$constant', got {show(text)}"))
+                continue
+            if is_finite_number(value):
                 value = float(value)  # the model's own type, as validation would give
             spec.edges[idx] = spec.edges[idx].model_copy(update={tail: value})
+            res.edge_key_where[(idx, tail)] = where
         else:
             names = list(spec.nodes) + [e.name for e in spec.edges if e.name]
-            problems.append(Problem(*where, f"'{key}': no node or named edge '{head}'"
+            problems.append(Problem(*where, f"{show(key)}: no node or named edge {show(head)}"
                                             f"{suggest(head, names)}"))
     if problems:
         raise GraphError(problems)

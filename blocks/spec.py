@@ -7,10 +7,13 @@ named lane maps, and may ``extends:`` a base file (see ``loader.py`` for the mer
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
+
+from .errors import show
 
 Scalar = float | int | bool | str
 # A parameter value: a scalar, one value per lane, or a mapping of lane labels / group names.
@@ -76,21 +79,53 @@ class GraphSpec(_Strict):
 
 _DURATION = re.compile(r"^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(ms|s|us)?\s*$")
 _UNIT_SECONDS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, None: 1.0}
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*", re.ASCII)
+MAX_NAME = 100
+MAX_LANES = 1024
+
+
+def is_name(value: Any) -> bool:
+    """An identifier: letters, digits and '_', not starting with a digit (ASCII)."""
+    return isinstance(value, str) and len(value) <= MAX_NAME and bool(NAME.fullmatch(value))
+
+
+def is_finite_number(value: Any) -> bool:
+    """A real number (not a bool) that is neither NaN nor infinite, nor too large for a
+    float."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def parse_duration(value: Any) -> float:
-    """'12ms' -> 0.012; numbers are seconds. Raises ValueError with the accepted forms."""
+    """'12ms' -> 0.012; numbers are seconds. Raises ValueError with the accepted forms.
+
+    Only finite, non-negative durations parse: NaN, infinities and negative values (numbers
+    or strings) are refused here, where they are read."""
     if isinstance(value, bool):
         raise ValueError(f"expected a duration like '12ms' or 0.012, got {value!r}")
     if isinstance(value, int | float):
-        return float(value)
-    text = str(value)
-    if text.strip().startswith("-"):
-        raise ValueError(f"a duration cannot be negative, got '{text}'")
-    match = _DURATION.match(text)
-    if not match:
-        raise ValueError(f"expected a duration like '12ms', '0.5s' or 0.012, got '{text}'")
-    return float(match.group(1)) * _UNIT_SECONDS[match.group(2)]
+        try:
+            seconds = float(value)
+        except OverflowError:
+            raise ValueError(f"{value!r} is too large for a duration") from None
+    else:
+        text = str(value)
+        if text.strip().startswith("-"):
+            raise ValueError(f"a duration cannot be negative, got {show(text)}")
+        match = _DURATION.match(text)
+        if not match:
+            raise ValueError(f"expected a duration like '12ms', '0.5s' or 0.012, "
+                             f"got {show(text)}")
+        seconds = float(match.group(1)) * _UNIT_SECONDS[match.group(2)]
+    if not math.isfinite(seconds):
+        raise ValueError(f"a duration must be finite, got {value!r}")
+    if seconds < 0:
+        raise ValueError(f"a duration cannot be negative, got {value!r}")
+    return seconds
 
 
 def json_schema() -> dict:

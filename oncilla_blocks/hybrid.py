@@ -20,11 +20,94 @@ class _P(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-def load_map(path: str | Path) -> dict:
-    """A predictor file written by `blocks learn-predictor` (JSON)."""
-    data = json.loads(Path(path).read_text())
+MAX_PREDICTOR_BYTES = 10_000_000
+MAX_BINS = 100_000
+_MAP_CACHE: dict[tuple, dict] = {}
+
+
+def _bad(path, message: str, line: int | None = None):
+    from blocks.errors import UserError
+
+    return UserError(f"predictor file: {message}", str(path), line)
+
+
+def _finite(value) -> bool:
+    from blocks.spec import is_finite_number
+
+    return is_finite_number(value)
+
+
+def _check_map(path, data) -> dict:
+    if not isinstance(data, dict):
+        raise _bad(path, f"expected a JSON object, got a {type(data).__name__}; make one with "
+                         "`blocks learn-predictor`")
     if data.get("format") != "blocks.predictor/1":
-        raise ValueError(f"{path}: not a predictor file (format blocks.predictor/1)")
+        raise _bad(path, "not a predictor file (no \"format\": \"blocks.predictor/1\"); "
+                         "make one with `blocks learn-predictor`")
+    legs = data.get("legs")
+    if not isinstance(legs, dict) or not legs:
+        raise _bad(path, "'legs' must map each leg (FL, FR, HL, HR) to its tables")
+    length = None
+    for leg, tables in legs.items():
+        if not isinstance(tables, dict):
+            raise _bad(path, f"leg '{leg}': expected the tables {', '.join(MOTONEURONS)}")
+        for name in MOTONEURONS:
+            table = tables.get(name)
+            if not isinstance(table, list) or len(table) < 2:
+                raise _bad(path, f"leg '{leg}' table '{name}': expected a list of at least "
+                                 "2 numbers (one per phase bin)")
+            if len(table) > MAX_BINS:
+                raise _bad(path, f"leg '{leg}' table '{name}': {len(table)} bins; the limit "
+                                 f"is {MAX_BINS}")
+            if not all(_finite(v) for v in table):
+                raise _bad(path, f"leg '{leg}' table '{name}': every value must be a finite "
+                                 "number")
+            if length is None:
+                length = len(table)
+            elif len(table) != length:
+                raise _bad(path, f"leg '{leg}' table '{name}': {len(table)} bins, but other "
+                                 f"tables have {length}; every table has the same bins")
+    bins = data.get("bins", length)
+    if bins != length:
+        raise _bad(path, f"'bins' is {bins!r} but the tables have {length} values")
+    omegas = data.get("omega_rad_s", {})
+    if not isinstance(omegas, dict) or not all(_finite(v) and v > 0 for v in omegas.values()):
+        raise _bad(path, "'omega_rad_s' must map legs to positive finite rates")
+    if "sigma" in data and not (_finite(data["sigma"]) and data["sigma"] >= 0):
+        raise _bad(path, "'sigma' must be a finite number >= 0")
+    return data
+
+
+def load_map(path: str | Path) -> dict:
+    """A predictor file written by `blocks learn-predictor` (JSON), checked: anything wrong
+    with it is a UserError naming the file itself (not the graph line that names it)."""
+    import os
+    import stat
+
+    from blocks.yamlsafe import decode_text, read_capped
+
+    try:
+        st = os.stat(path)
+        key = (str(Path(path).resolve()), st.st_mtime_ns, st.st_size, st.st_ino) \
+            if stat.S_ISREG(st.st_mode) else None
+    except (OSError, ValueError):
+        key = None
+    if key in _MAP_CACHE:
+        return _MAP_CACHE[key]
+    text = decode_text(read_capped(path, MAX_PREDICTOR_BYTES, "predictor file"), str(path),
+                       "predictor file")
+    try:  # NaN may stand in informative fields (e.g. a correlation); tables are checked
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise _bad(path, f"not valid JSON: {exc.msg} (column {exc.colno})", exc.lineno) \
+            from None
+    except (ValueError, RecursionError) as exc:
+        raise _bad(path, f"not valid JSON: {str(exc) or 'nested too deeply'}") from None
+    data = _check_map(path, data)
+    if key is not None:
+        if len(_MAP_CACHE) > 32:
+            _MAP_CACHE.clear()
+        _MAP_CACHE[key] = data
     return data
 
 
@@ -58,7 +141,8 @@ class PhaseOscillator(Block):
             if "omega" not in self.model_fields_set:
                 omegas = data.get("omega_rad_s", {})
                 if self.leg not in omegas:
-                    raise ValueError(f"{self.omega_file} has no omega for leg '{self.leg}'")
+                    raise ValueError(f"leg '{self.leg}': the predictor file {self.omega_file} "
+                                     "has no omega for it")
                 self.omega = float(omegas[self.leg])
             if "sigma" not in self.model_fields_set and "sigma" in data:
                 self.sigma = float(data["sigma"])
@@ -94,8 +178,8 @@ class _PredictorParams(_P):
         data = load_map(self.file)
         legs = data["legs"]
         if self.leg not in legs:
-            raise ValueError(f"{self.file} has no map for leg '{self.leg}' "
-                             f"(it has {', '.join(legs)})")
+            raise ValueError(f"leg '{self.leg}': the predictor file {self.file} has no map "
+                             f"for it (it has {', '.join(map(str, legs))})")
         tables = legs[self.leg]
         for name in MOTONEURONS:
             setattr(self, name, tuple(float(v) for v in tables[name]))

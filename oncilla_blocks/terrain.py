@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 
 import mujoco
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 MODEL_DIR = Path(__file__).parent / "models" / "oncilla"
 SCENE = MODEL_DIR / "scene.xml"
@@ -26,6 +26,13 @@ class TerrainParams(BaseModel):
     obstacle_height: float = Field(0.035, gt=0.0, le=0.2, description="obstacle height [m]")
     obstacle_x: float = Field(0.45, description="x of the obstacle's near face [m]")
     obstacle_depth: float = Field(0.04, gt=0.0, description="obstacle length along x [m]")
+
+    @field_validator("terrain")
+    @classmethod
+    def _known_terrain(cls, value: str) -> str:
+        if value not in TERRAINS:
+            raise ValueError(f"unknown terrain; choose one of {', '.join(TERRAINS)}")
+        return value
 
 
 def _box(spec: mujoco.MjSpec, name: str, center, half, pitch_rad: float = 0.0,
