@@ -93,9 +93,9 @@ class LoopIO:
 
     Per step: ``read(out, *args)`` fills the output buffer; after the controller step,
     ``write(inp, *args)`` applies the inputs and returns 0 or a stop code; ``external`` (a
-    ctypes function of two pointers, e.g. a physics step) is called ``repeats`` times with
-    ``external_args``; ``check(*args)`` returns 0 or a stop code. ``BoundaryBlock.stop(code)``
-    turns a code into a status and a reason.
+    numba ``types.ExternalFunction`` of two integers, e.g. a physics step by its C symbol) is
+    called ``repeats`` times with ``external_args``; ``check(*args)`` returns 0 or a stop
+    code. ``BoundaryBlock.stop(code)`` turns a code into a status and a reason.
     """
 
     read: Any

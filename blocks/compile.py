@@ -200,13 +200,13 @@ def generate_driver(shapes: list[tuple[int, bool]], chunk: int) -> str:
     for b, (n_args, external) in enumerate(shapes):
         extra = "".join(f", A{b}_{j}" for j in range(n_args))
         params += [f"B{b}o", f"B{b}i"]
-        params += [f"X{b}", f"X{b}a", f"X{b}b", f"R{b}"] if external else []
+        params += [f"X{b}a", f"X{b}b", f"R{b}"] if external else []
         params += [f"A{b}_{j}" for j in range(n_args)]
         bufs.append(f"B{b}o, B{b}i")
         calls_read.append(f"        read{b}(B{b}o{extra})")
         calls_write.append(f"        c = write{b}(B{b}i{extra})\n"
                            f"        if c != 0:\n            return k + 1, {b}, c")
-        ext = f"        for _r in range(R{b}):\n            X{b}(X{b}a, X{b}b)\n"
+        ext = f"        for _r in range(R{b}):\n            external{b}(X{b}a, X{b}b)\n"
         calls_check.append((ext if external else "") + f"        c = check{b}({extra[2:]})\n"
                            f"        if c != 0:\n            return k + 1, {b}, c")
     buf_args = "".join(f", {b}" for b in bufs)
@@ -221,21 +221,49 @@ def generate_driver(shapes: list[tuple[int, bool]], chunk: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-_DRIVERS: dict[tuple, object] = {}
+_DRIVERS: dict[str, object] = {}
 
 
-def compile_driver(step, loops: list, chunk: int):
-    """A numba run loop around ``step`` for these boundary LoopIOs (one per process and
-    shape: it calls external function pointers, which numba does not cache on disk)."""
-    key = (id(step), tuple((id(lp.read), id(lp.write), id(lp.check), len(lp.args))
-                           for lp in loops), chunk)
+def _source_stamp(fn) -> str:
+    """A hash of the file defining ``fn``: a cached loop that inlined it must follow edits."""
+    import inspect
+
+    try:
+        return hashlib.sha256(Path(inspect.getsourcefile(fn)).read_bytes()).hexdigest()[:12]
+    except (OSError, TypeError):
+        return "nosource"
+
+
+def compile_driver(step, digest: str, loops: list, chunk: int):
+    """A numba run loop around the step of structure ``digest`` for these boundary LoopIOs.
+
+    Written to the cache folder like the step, so its machine code is cached too: its name
+    covers the step's structure, the loop's shape and the source of every function it calls.
+    """
+    shapes = [(len(lp.args), lp.external is not None) for lp in loops]
+    source = generate_driver(shapes, chunk)
+    stamps = [_source_stamp(f) for lp in loops for f in (lp.read, lp.write, lp.check)]
+    key = hashlib.sha256("|".join([source, digest, *stamps,
+                                   *(repr(lp.external) for lp in loops)]).encode()
+                         ).hexdigest()[:16]
     if key in _DRIVERS:
         return _DRIVERS[key]
-    namespace: dict = {"step": step}
+    path = cache_dir() / f"drive_{key}.py"
+    if not path.exists():
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(source)
+        os.replace(tmp, path)
+    name = f"blocks_drive_{key}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    module.step = step
     for b, lp in enumerate(loops):
-        namespace.update({f"read{b}": lp.read, f"write{b}": lp.write, f"check{b}": lp.check})
-    shapes = [(len(lp.args), lp.external is not None) for lp in loops]
-    exec(compile(generate_driver(shapes, chunk), "<blocks driver>", "exec"), namespace)
-    driver = numba.njit(error_model="numpy")(namespace["drive"])
+        setattr(module, f"read{b}", lp.read)
+        setattr(module, f"write{b}", lp.write)
+        setattr(module, f"check{b}", lp.check)
+        setattr(module, f"external{b}", lp.external)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    driver = numba.njit(cache=True, error_model="numpy")(module.drive)
     _DRIVERS[key] = driver
     return driver

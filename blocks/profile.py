@@ -27,7 +27,10 @@ class RunProfile:
                         steps: int) -> dict[str, np.ndarray]:
         return {"t": np.arange(steps) * dt}
 
-    def analyze(self, run_dir: Path, window=None) -> dict | None:
+    def analyze(self, run_dir: Path, window=None, timing: dict | None = None,
+                figures: bool = True) -> dict | None:
+        """Metrics (and, with figures, the report) of a finished run folder; may add its own
+        phases to ``timing``."""
         return None
 
     def render(self, run_dir: Path, video: Path) -> Path:

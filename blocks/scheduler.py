@@ -127,7 +127,7 @@ class Simulator:
         for block, loop in zip(self.blocks.values(), self._loops, strict=True):
             args += [block.out_buffer, block.in_buffer]
             if loop.external is not None:
-                args += [loop.external, *loop.external_args, loop.repeats]
+                args += [*loop.external_args, loop.repeats]
             args += list(loop.args)
         return tuple(args)
 
@@ -138,13 +138,15 @@ class Simulator:
         if self.mode == "compiled":
             how, step_s = warm(self.step_fn, 0, 0.0, self.S, self.P, self.W, 0, rec, 0,
                                *self._buffers)
-        driver_s = 0.0
+        driver_s, loop_how = 0.0, "none"
         if self._use_driver and all(lp is not None for lp in self._loops) and self._loops:
             start = time.perf_counter()
-            self._driver = compile_driver(self.step_fn, self._loops, NOISE_CHUNK)
-            warm(self._driver, *self._driver_args(rec, 0, 0))
+            self._driver = compile_driver(self.step_fn, self.structure, self._loops,
+                                          NOISE_CHUNK)
+            loop_how, _ = warm(self._driver, *self._driver_args(rec, 0, 0))
             driver_s = time.perf_counter() - start
-        self.timing = {"step_cache": how, "step_compile_s": step_s, "loop_compile_s": driver_s}
+        self.timing = {"step_cache": how, "step_compile_s": step_s,
+                       "loop_cache": loop_how if driver_s else "none", "loop_compile_s": driver_s}
         return self.timing
 
     def run(self, duration: float, stop_on_boundary: bool = True) -> RunResult:

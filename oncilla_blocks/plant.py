@@ -142,18 +142,22 @@ def _check(qpos, xmat, trunk, sensordata, touch, warnings, limits, counters, log
 BADQACC = int(mujoco.mjtWarning.mjWARN_BADQACC)
 
 
-def _mj_step_pointer():
-    """MuJoCo's own mj_step as a ctypes function, for the compiled loop."""
+def _mj_step_symbol():
+    """MuJoCo's own mj_step as a C symbol numba can call (and cache calls to): the library's
+    address of mj_step is registered under its name with LLVM."""
     lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
-    if lib is None:  # pragma: no cover - other platforms
+    if lib is None:  # pragma: no cover - other platforms: the loop is stepped from Python
         return None
-    fn = ctypes.CDLL(str(lib)).mj_step
-    fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
-    fn.restype = None
-    return fn
+    import llvmlite.binding as llvm
+
+    address = ctypes.cast(ctypes.CDLL(str(lib)).mj_step, ctypes.c_void_p).value
+    llvm.add_symbol("mj_step", address)
+    # pointers passed as 64-bit integers (the C calling convention is the same)
+    return numba.types.ExternalFunction("mj_step", numba.types.void(numba.types.intp,
+                                                                    numba.types.intp))
 
 
-MJ_STEP = _mj_step_pointer()
+MJ_STEP = _mj_step_symbol()
 
 
 @register

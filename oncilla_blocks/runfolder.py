@@ -10,6 +10,7 @@ the CPG analyses.
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import asdict
 from pathlib import Path
 
@@ -52,9 +53,10 @@ class OncillaProfile(RunProfile):
     def standard_traces(self, traces, nid, dt, steps):
         return standard_traces(traces, nid, dt)
 
-    def analyze(self, run_dir, window=None):
+    def analyze(self, run_dir, window=None, timing=None, figures=True):
         from .report import write_report
 
+        start = time.perf_counter()
         run_dir = Path(run_dir)
         run = json.loads((run_dir / "run.json").read_text())
         tr = load_traces(run_dir)
@@ -63,7 +65,12 @@ class OncillaProfile(RunProfile):
             s.window_start_s, s.window_end_s = window
         metrics = compute_metrics(tr, run, s)
         write_json(run_dir / "metrics.json", metrics)
-        write_report(run_dir, tr, metrics, run)
+        middle = time.perf_counter()
+        if figures:
+            write_report(run_dir, tr, metrics, run)
+        if timing is not None:
+            timing["analyze_s"] = middle - start
+            timing["report_figures_s"] = time.perf_counter() - middle
         return metrics
 
 

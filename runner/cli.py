@@ -85,10 +85,14 @@ def _cmd_run(args) -> int:
     opts = RunOptions(graph=args.graph, duration=args.duration, seed=args.seed, out=args.out,
                       sets=args.set or [], record=args.record or [], noise=args.noise,
                       sensor_delay=args.sensor_delay, terrain=args.terrain, mode=args.mode,
-                      video=args.video)
+                      video=args.video, report=not args.no_report)
     out, run = execute(opts)
     print(f"{run['status']}: {run['duration_s']:.2f} s simulated in {run['wall_s']:.2f} s "
           f"({run['backend']}) -> {out}")
+    tm = run.get("timing", {})
+    phases = [(k[:-2].replace("_", " "), v) for k, v in tm.items() if k.endswith("_s")]
+    print("  time: " + ", ".join(f"{k} {v:.2f} s" for k, v in phases)
+          + f" (step cache {tm.get('step_cache')}, loop cache {tm.get('loop_cache')})")
     if run["reason"]:
         print(f"  {run['reason']}")
     metrics_path = out / "metrics.json"
@@ -229,6 +233,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--terrain", choices=("flat", "ramp", "obstacle"))
     s.add_argument("--mode", choices=("compiled", "interpreted"), default="compiled")
     s.add_argument("--video", action="store_true", help="also render walk.mp4")
+    s.add_argument("--no-report", action="store_true",
+                   help="metrics only: skip the report's figures (faster)")
     s.set_defaults(fn=_cmd_run)
 
     s = sub.add_parser("analyze", help="recompute metrics and figures of a run folder")

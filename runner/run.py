@@ -39,6 +39,7 @@ class RunOptions:
     terrain: str | None = None
     mode: str = "compiled"
     video: bool = False
+    report: bool = True          # the report's figures (metrics are always computed)
 
 
 def _git_revision() -> str | None:
@@ -124,9 +125,7 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
     write_json(out / "run.json", run)
     timing["write_s"] = time.perf_counter() - start
     if profile is not None:
-        start = time.perf_counter()
-        profile.analyze(out)
-        timing["analyze_and_report_s"] = time.perf_counter() - start
+        profile.analyze(out, timing=timing, figures=opts.report)
         if opts.video:
             start = time.perf_counter()
             profile.render(out, out / "walk.mp4")
