@@ -88,6 +88,7 @@ class Simulator:
                                           self.blocks[nid].in_buffer))
         self._loops = [b.loop_io() for b in self.blocks.values()]
         self._driver = None
+        self._prepared = False
         self.reset(0)
 
     def set_params(self, sets: list[str]) -> None:
@@ -145,6 +146,7 @@ class Simulator:
                                           NOISE_CHUNK)
             loop_how, _ = warm(self._driver, *self._driver_args(rec, 0, 0))
             driver_s = time.perf_counter() - start
+        self._prepared = True
         self.timing = {"step_cache": how, "step_compile_s": step_s,
                        "loop_cache": loop_how if driver_s else "none", "loop_compile_s": driver_s}
         return self.timing
@@ -154,7 +156,7 @@ class Simulator:
         dt = self.graph.dt
         steps = int(round(duration / dt))
         rec = self._record_buffer(steps)
-        if not self.timing:
+        if not self._prepared:
             self.prepare()
         for block in self.blocks.values():
             block.begin(steps)
