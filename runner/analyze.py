@@ -1,12 +1,132 @@
-"""`blocks analyze` and `blocks compare`: metrics and reports from a run folder."""
+"""`blocks analyze` and `blocks compare`: metrics and reports from a run folder.
+
+A run folder given on the command line is checked before it is read (``check_run_folder``):
+a missing or corrupt run.json, traces.npz or metrics.json is one line naming the file.
+"""
 
 from __future__ import annotations
 
 import json
+import math
+import os
+import stat
+import zipfile
 from pathlib import Path
 
+import numpy as np
+
 from blocks.atomic import write_text
+from blocks.errors import UserError
+from blocks.yamlsafe import decode_text, read_capped
 from oncilla_blocks.analysis import LEGS, AnalysisError
+
+MAX_JSON_BYTES = 50_000_000
+MAX_TRACE_BYTES = 8 * 2**30   # uncompressed size of all arrays of one traces.npz
+# the traces an analysis reads: name -> columns (1 = a plain series)
+ANALYSED = {"t": 1, "trunk_pos": 3, "trunk_rpy": 3, "trunk_acc": 3, "trunk_gyro": 3,
+            "foot_force": 4, "hip": 4, "knee": 4}
+
+
+def read_json(path: Path, what: str) -> dict:
+    """A JSON object from a run folder file, or a UserError naming the file."""
+    text = decode_text(read_capped(path, MAX_JSON_BYTES, what), str(path), what)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise UserError(f"not valid JSON: {exc.msg} (column {exc.colno}); is the run "
+                        "complete?", str(path), exc.lineno) from None
+    except (ValueError, RecursionError) as exc:
+        raise UserError(f"not valid JSON: {exc}", str(path)) from None
+    if not isinstance(data, dict):
+        raise UserError(f"expected a JSON object, got a {type(data).__name__}", str(path))
+    return data
+
+
+def _number(value) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(
+        value)
+
+
+def _check_run_json(path: Path) -> dict:
+    run = read_json(path, "run.json")
+    problems = []
+    if not isinstance(run.get("status"), str):
+        problems.append("'status' must be a text")
+    if not (_number(run.get("duration_s")) and run["duration_s"] >= 0):
+        problems.append("'duration_s' must be a number >= 0")
+    if "seed" in run and not (isinstance(run["seed"], int) and not isinstance(run["seed"], bool)):
+        problems.append("'seed' must be an integer")
+    roles = run.get("roles", {})
+    if not (isinstance(roles, dict) and all(isinstance(v, str) for v in roles.values())):
+        problems.append("'roles' must map role names to signal names")
+    if run.get("boundary_type") is not None and not isinstance(run["boundary_type"], str):
+        problems.append("'boundary_type' must be a text")
+    if problems:
+        raise UserError(f"not a run.json written by `blocks run`: {'; '.join(problems)}",
+                        str(path))
+    return run
+
+
+def regular_file(path: Path, what: str) -> None:
+    """A UserError unless ``path`` is a regular file (checked without opening it)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as exc:
+        raise UserError(f"cannot read {what}: {exc.strerror}", str(path)) from None
+    if not stat.S_ISREG(mode):
+        raise UserError(f"is not a regular file; expected a {what}", str(path))
+
+
+def load_npz(path: Path) -> dict[str, np.ndarray]:
+    """Every array of a traces.npz, checked: a zip of plain .npy arrays (no pickles), within
+    the size cap; a UserError naming the file otherwise."""
+    regular_file(path, "traces.npz")
+    try:
+        with zipfile.ZipFile(path) as zf:
+            infos = zf.infolist()
+    except (OSError, zipfile.BadZipFile, EOFError, ValueError) as exc:
+        raise UserError(f"not a readable .npz (zip) file: {exc}; is the run complete?",
+                        str(path)) from None
+    total = sum(i.file_size for i in infos)
+    if total > MAX_TRACE_BYTES:
+        raise UserError(f"its arrays hold {total} bytes; the limit is {MAX_TRACE_BYTES}",
+                        str(path))
+    if any(not i.filename.endswith(".npy") for i in infos):
+        raise UserError("holds files other than .npy arrays; not a traces.npz of a run",
+                        str(path))
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: np.asarray(data[k]) for k in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise UserError(f"cannot read its arrays: {exc}", str(path)) from None
+    except Exception as exc:  # noqa: BLE001 - zlib.error and the like: a damaged file
+        raise UserError(f"damaged ({type(exc).__name__}: {exc})", str(path)) from None
+
+
+def check_run_folder(run_dir: str | Path, analysed: bool = False) -> dict:
+    """run.json of a run folder, after checking the folder, run.json and traces.npz; with
+    ``analysed``, also the traces an analysis reads (shapes, at least two samples)."""
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        why = "no such folder" if not run_dir.exists() else "not a folder"
+        raise UserError(f"{why}; give a run folder written by `blocks run`", str(run_dir))
+    run = _check_run_json(run_dir / "run.json")
+    traces = load_npz(run_dir / "traces.npz")
+    t = traces.get("t")
+    if t is None or t.ndim != 1 or not np.issubdtype(t.dtype, np.number):
+        raise UserError("no time axis 't'; not a traces.npz of a run",
+                        str(run_dir / "traces.npz"))
+    if len(t) < 2:
+        raise UserError(f"the run has {len(t)} samples (status '{run['status']}'); there is "
+                        "nothing to analyse", str(run_dir / "traces.npz"))
+    for name, width in ANALYSED.items() if analysed else ():
+        a = traces.get(name)
+        shape = (len(t),) if width == 1 else (len(t), width)
+        if a is None or a.shape != shape or not np.issubdtype(a.dtype, np.number):
+            got = "missing" if a is None else f"shape {a.shape}, dtype {a.dtype}"
+            raise UserError(f"trace '{name}' must be numbers of shape {shape} ({got})",
+                            str(run_dir / "traces.npz"))
+    return run
 
 
 def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None = None) -> dict:
@@ -14,18 +134,40 @@ def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None =
     from blocks.block import registry
 
     run_dir = Path(run_dir)
-    run = json.loads((run_dir / "run.json").read_text())
+    run = check_run_folder(run_dir)
     cls = registry().get(run.get("boundary_type") or "")
     profile = getattr(cls, "profile", None)
     if profile is None:
         raise AnalysisError(f"{run_dir}: the run has no plant with an analysis profile "
                             f"(boundary type {run.get('boundary_type')!r})")
+    if getattr(profile, "name", "") == "oncilla":
+        check_run_folder(run_dir, analysed=True)
     return profile.analyze(run_dir, window)
+
+
+def _load_metrics(run_dir: Path) -> dict:
+    path = Path(run_dir) / "metrics.json"
+    if not Path(run_dir).is_dir():
+        raise UserError("no such run folder", str(run_dir))
+    if not path.exists():
+        raise UserError("no metrics.json; run `blocks analyze` on the folder first", str(path))
+    m = read_json(path, "metrics.json")
+    ok = isinstance(m.get("status"), str)
+    ok = ok and all(m.get(k) is None or _number(m.get(k))
+                    for k in ("disp", "harm", "stab", "reward", "speed_mps"))
+    legs = m.get("legs")
+    ok = ok and (legs is None or (isinstance(legs, dict) and all(
+        isinstance(v, dict) and all(_number(v.get(f"{key}_{s}_s")) for key in ("T_sw", "T_st")
+                                    for s in ("mean", "sd")) and _number(v.get("duty_factor"))
+        for v in legs.values())))
+    if not ok:
+        raise UserError("not a metrics.json written by `blocks analyze`", str(path))
+    return m
 
 
 def compare_rows(run_dirs: list[Path]) -> tuple[list[str], list[list[str]]]:
     header = ["metric"] + [Path(d).name for d in run_dirs]
-    metrics = [json.loads((Path(d) / "metrics.json").read_text()) for d in run_dirs]
+    metrics = [_load_metrics(Path(d)) for d in run_dirs]
 
     def leg_row(key: str, leg: str) -> list[str]:
         cells = []

@@ -1,10 +1,19 @@
 """The `blocks` command: validate, visualize, list, schema, run, analyze, compare, bench,
-view, render. User mistakes print one located line each and exit 2, without a traceback."""
+view, render. User mistakes print one located line each and exit 2, without a traceback.
+
+``main`` is the one boundary: every user-facing exception (``UserError`` and its
+``GraphError``, a bad argument, an unusable file or folder) becomes one line per problem and
+exit code 2; anything else is a bug in blocks, printed with its traceback, exit code 1.
+SIGINT and SIGTERM both end a command as Ctrl-C does (exit code 130); an interrupted
+`blocks run` still leaves a complete run folder. This module imports only the standard
+library at the top, so a signal that comes while the rest is imported is handled too.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 
@@ -12,36 +21,95 @@ import sys
 os.environ.setdefault("MUJOCO_GL", "egl")
 from pathlib import Path
 
-from blocks.block import PLUGIN_ENV
-from blocks.errors import GraphError
-from oncilla_blocks.analysis import AnalysisError
-
 EXIT_USER = 2
+EXIT_BUG = 1
+EXIT_INTERRUPTED = 130
+PLUGIN_ENV = "BLOCKS_PLUGINS"  # = blocks.block.PLUGIN_ENV (not imported: the command starts light)
+MAX_DURATION_S = 3600.0
+MAX_STEPS_BENCH = 10_000_000
+BUG = "this is a bug in blocks; please report it (with the traceback above)"
+
+
+class _UsageError(Exception):
+    """A command-line argument is wrong (argparse's message, one line)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, no usage dump, no SystemExit
+        if message.startswith("argument -"):  # located by its flag: "--duration: ..."
+            raise _UsageError(message.removeprefix("argument ").replace("/", " or ", 1))
+        raise _UsageError(f"{self.prog}: {message.removeprefix('argument ')}")
+
+
+def _number(text: str, kind=float):
+    try:
+        value = kind(text)
+    except (TypeError, ValueError, OverflowError):
+        raise argparse.ArgumentTypeError(
+            f"expected {'an integer' if kind is int else 'a number'}, got {text!r}") from None
+    if kind is float and not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _ranged(kind=float, lo=None, hi=None, lo_open=False, unit=""):
+    """An argparse type: a finite number of ``kind`` in [lo, hi] ((lo, hi] with lo_open)."""
+
+    def parse(text: str):
+        value = _number(text, kind)
+        low_bad = lo is not None and (value <= lo if lo_open else value < lo)
+        if low_bad or (hi is not None and value > hi):
+            lo_txt = "" if lo is None else f"{'>' if lo_open else '>='} {lo:g}"
+            hi_txt = "" if hi is None else f"<= {hi if kind is int else format(hi, 'g')}"
+            rule = " and ".join(t for t in (lo_txt, hi_txt) if t)
+            raise argparse.ArgumentTypeError(f"must be {rule}{unit}, got {text!r}")
+        return value
+
+    parse.__name__ = kind.__name__
+    return parse
+
+
+def _positive_seconds(hi: float):
+    return _ranged(float, 0.0, hi, lo_open=True, unit=" seconds")
+
+
+def _seeds(text: str) -> list[int]:
+    parse = _ranged(int, 0, 2**32 - 1)
+    try:
+        return [parse(s.strip()) for s in text.split(",")]
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"comma-separated seeds: {exc}") from None
 
 
 def _cmd_validate(args) -> int:
     from blocks import load
+    from blocks.errors import UserError, one_line
 
     failed = 0
-    for path in args.files:
+    for path in args.files:  # one bad file (even a missing one) does not stop the others
         try:
-            load(path)
-            print(f"{path}: ok")
-        except GraphError as exc:
+            graph = load(path)
+        except UserError as exc:
             failed += 1
-            for problem in exc.problems:
-                print(problem, file=sys.stderr)
+            for line in exc.lines():
+                print(line, file=sys.stderr)
+            continue
+        for warning in graph.warnings:
+            print(warning, file=sys.stderr)
+        print(one_line(f"{path}: ok"))
     return EXIT_USER if failed else 0
 
 
 def _cmd_visualize(args) -> int:
     from blocks import load
+    from blocks.errors import UserError
     from blocks.visualize import write_diagram
 
     if Path(args.out).suffix.lower() not in (".svg", ".png", ".dot", ".mmd"):
-        print(f"blocks visualize: {args.out}: the diagram must end in .svg, .png, .dot or .mmd",
-              file=sys.stderr)
-        return EXIT_USER
+        raise UserError(f"{args.out!r}: the diagram must end in .svg, .png, .dot or .mmd",
+                        "-o")
+    if Path(args.out).is_dir():
+        raise UserError(f"{args.out!r} is a folder; give the diagram's file name", "-o")
     graph = load(args.file)
     write_diagram(graph, Path(args.out))
     print(f"wrote {args.out}")
@@ -79,11 +147,42 @@ def _cmd_schema(args) -> int:
     return 0
 
 
+def _claim_run_folder(args) -> None:
+    """Before anything heavy is imported: check --out (or pick the default folder), so an
+    interrupt from here on can still leave a complete run folder."""
+    from .outdir import claim
+
+    args.folder = claim(args.out, args.graph, args.force)
+    args.folder.info = {"graph": args.graph, "requested_s": args.duration, "seed": args.seed,
+                        "mode": args.mode, "noise": args.noise,
+                        "sensor_delay": args.sensor_delay, "terrain": args.terrain,
+                        "sets": args.set or []}
+    args.on_interrupt = _run_interrupted
+    args.on_error = lambda: args.folder.release()
+
+
+def _run_interrupted(args, signal_name: str) -> int:
+    from .outdir import write_interrupted
+
+    out = write_interrupted(args.folder, signal_name)
+    where = f" -> {out}" if out else ""
+    print(f"interrupted ({signal_name}){where}", file=sys.stderr)
+    return EXIT_INTERRUPTED
+
+
 def _cmd_run(args) -> int:
+    from blocks.errors import UserError
+    from blocks.loader import check_delay
+
     from .run import RunOptions, execute
 
-    opts = RunOptions(graph=args.graph, duration=args.duration, seed=args.seed, out=args.out,
-                      sets=args.set or [], record=args.record or [], noise=args.noise,
+    try:
+        check_delay(args.sensor_delay)
+    except ValueError as exc:
+        raise UserError(str(exc), "--sensor-delay") from None
+    opts = RunOptions(graph=args.graph, duration=args.duration, seed=args.seed,
+                      out=str(args.folder.path), sets=args.set or [],
+                      record=args.record or [], noise=args.noise,
                       sensor_delay=args.sensor_delay, terrain=args.terrain, mode=args.mode,
                       video=args.video, report=not args.no_report)
     out, run = execute(opts)
@@ -100,23 +199,43 @@ def _cmd_run(args) -> int:
         m = json.loads(metrics_path.read_text())
         print(f"  distance {m['distance_m']:.3f} m, speed {m['speed_mps']:.3f} m/s, "
               f"gait {m.get('gait')}, reward {m.get('reward')}")
+    if run["status"] == "interrupted":
+        return EXIT_INTERRUPTED
     return 0 if run["status"] in ("completed", "fell") else 1
+
+
+def _window(text: str | None) -> tuple[float, float | None] | None:
+    """--window A:B (seconds; A or B may be left out) -> (A, B or None)."""
+    from blocks.errors import UserError
+
+    if not text:
+        return None
+    a, colon, b = text.partition(":")
+    try:
+        start = float(a) if a.strip() else 0.0
+        end = float(b) if b.strip() else None
+    except ValueError:
+        start = end = math.nan
+    if not colon or not math.isfinite(start) or (end is not None and not math.isfinite(end)):
+        raise UserError(f"expected A:B in seconds, e.g. 2:6 or 2: (to the end), got {text!r}",
+                        "--window")
+    if start < 0 or (end is not None and end <= start):
+        raise UserError(f"the window must start at 0 or later and end after it starts, got "
+                        f"{text!r}", "--window")
+    return start, end
 
 
 def _cmd_analyze(args) -> int:
     from .analyze import analyze_run
 
-    window = None
-    if args.window:
-        a, _, b = args.window.partition(":")
-        window = (float(a or 0.0), float(b) if b else None)
-    m = analyze_run(args.run_dir, window)
+    m = analyze_run(args.run_dir, _window(args.window))
     print(json.dumps({k: m[k] for k in ("status", "speed_mps", "gait", "disp", "stab", "harm",
                                         "reward")}, indent=1))
     return 0
 
 
 def _cmd_compare(args) -> int:
+    from blocks.errors import UserError
     from oncilla_blocks.thesis import TABLES, table_7_2
 
     from .analyze import compare
@@ -124,9 +243,8 @@ def _cmd_compare(args) -> int:
     thesis = None
     if args.thesis:
         if args.thesis not in TABLES:
-            print(f"--thesis: unknown table '{args.thesis}'; choose from "
-                  f"{', '.join(TABLES)}", file=sys.stderr)
-            return EXIT_USER
+            raise UserError(f"unknown table {args.thesis!r}; choose from {', '.join(TABLES)}",
+                            "--thesis")
         thesis = table_7_2(TABLES[args.thesis])
     print(compare([Path(d) for d in args.run_dirs], thesis,
                   Path(args.out) if args.out else None), end="")
@@ -136,13 +254,46 @@ def _cmd_compare(args) -> int:
 def _cmd_bench(args) -> int:
     from .bench import bench
 
+    if args.graph:
+        from blocks import load
+        from blocks.errors import UserError
+
+        graph = load(args.graph)
+        if not any(n.cls.is_boundary() for n in graph.nodes.values()):
+            raise UserError("bench GRAPH times a closed loop: the graph has no boundary block "
+                            "(plant); run `blocks bench` alone for the controller timing",
+                            args.graph)
     return bench(args)
+
+
+def _cmd_sweep(args) -> int:
+    from .sweep import sweep
+
+    out, rows = sweep(args.study, out=args.out, workers=args.workers,
+                      scheduler=args.scheduler, resume=args.resume,
+                      progress=not args.no_progress)
+    counts: dict[str, int] = {}
+    for row in rows:
+        counts[row["status"]] = counts.get(row["status"], 0) + 1
+    print(f"{len(rows)} runs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}) -> "
+          f"{out}/results.parquet (and .csv)")
+    return 0
+
+
+def _cmd_optimize(args) -> int:
+    from .optimize import optimize
+
+    best = optimize(args.study, out=args.out, workers=args.workers, scheduler=args.scheduler,
+                    resume=args.resume, progress=not args.no_progress)
+    print(f"best score {best['score']:.6g} at " + ", ".join(
+        f"{k}={v:.4g}" for k, v in best["params"].items()) + f" -> {best['graph_file']}")
+    return 0
 
 
 def _cmd_experiment(args) -> int:
     from . import experiments, hybrid_experiments
 
-    seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
+    seeds = args.seeds
     module = experiments if args.name == "reflex" else hybrid_experiments
     out = args.out or f"runs/experiments/{args.name}"
     args.out = out
@@ -153,9 +304,17 @@ def _cmd_experiment(args) -> int:
 
 def _cmd_learn_predictor(args) -> int:
     from blocks.atomic import write_json
+    from blocks.errors import UserError
     from oncilla_blocks.cpg_analysis import THESIS_OMEGA, learn
     from oncilla_blocks.runfolder import load_traces
 
+    from .analyze import check_run_folder
+
+    if args.smooth > args.bins:
+        raise UserError(f"must be at most --bins ({args.bins}), got {args.smooth}", "--smooth")
+    if Path(args.output).is_dir():
+        raise UserError(f"{args.output!r} is a folder; give the predictor file's name", "-o")
+    check_run_folder(args.run_dir)
     data = learn(load_traces(args.run_dir), start=args.start, bins=args.bins,
                  smooth=args.smooth, margin=args.margin, load_ratio=args.load_ratio)
     data["source_run"] = str(args.run_dir)
@@ -179,6 +338,9 @@ def _cmd_cpg_report(args) -> int:
     from oncilla_blocks.cpg_analysis import passive_report
     from oncilla_blocks.runfolder import load_traces
 
+    from .analyze import check_run_folder
+
+    check_run_folder(args.run_dir)
     print(passive_report(load_traces(args.run_dir), start=args.start), end="")
     return 0
 
@@ -198,7 +360,7 @@ def _cmd_view(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="blocks", description=__doc__)
+    p = _Parser(prog="blocks", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("validate", help="check graph files; one line per problem")
@@ -220,22 +382,28 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("run", help="step a graph and write a run folder")
     s.add_argument("graph")
-    s.add_argument("--duration", type=float, default=10.0, help="seconds (default 10)")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--out", help="run folder (default runs/GRAPH-TIME)")
+    s.add_argument("--duration", type=_positive_seconds(MAX_DURATION_S), default=10.0,
+                   help=f"seconds (default 10, at most {MAX_DURATION_S:g})")
+    s.add_argument("--seed", type=_ranged(int, 0, 2**32 - 1), default=0,
+                   help="0 to 2**32 - 1 (default 0)")
+    s.add_argument("--out", help="run folder (default runs/GRAPH-TIME); it must be new or "
+                                 "empty unless --force")
+    s.add_argument("--force", action="store_true",
+                   help="clear an existing run folder given as --out first")
     s.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="node.param=V, edge_name.weight=V or constant=V; repeatable")
     s.add_argument("--record", action="append", metavar="PATTERN",
                    help="signals to record, e.g. 'psi.*' or '*.psi'; repeatable")
-    s.add_argument("--noise", type=float, default=0.0,
-                   help="white noise on sensors and commands, as a share of each range")
+    s.add_argument("--noise", type=_ranged(float, 0.0, 1.0), default=0.0,
+                   help="white noise on sensors and commands, as a share of each range "
+                        "(0 to 1)")
     s.add_argument("--sensor-delay", default="0", help="delay from sensors, e.g. 12ms")
     s.add_argument("--terrain", choices=("flat", "ramp", "obstacle"))
     s.add_argument("--mode", choices=("compiled", "interpreted"), default="compiled")
     s.add_argument("--video", action="store_true", help="also render walk.mp4")
     s.add_argument("--no-report", action="store_true",
                    help="metrics only: skip the report's figures (faster)")
-    s.set_defaults(fn=_cmd_run)
+    s.set_defaults(fn=_cmd_run, prepare=_claim_run_folder)
 
     s = sub.add_parser("analyze", help="recompute metrics and figures of a run folder")
     s.add_argument("run_dir")
@@ -251,39 +419,54 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("bench", help="microseconds per step: modes, plant, closed loop")
     s.add_argument("graph", nargs="?")
     s.add_argument("--plant", action="store_true", help="the raw plant alone")
-    s.add_argument("--steps", type=int, default=20000)
+    s.add_argument("--steps", type=_ranged(int, 1, MAX_STEPS_BENCH), default=20000)
     s.set_defaults(fn=_cmd_bench)
+
+    for name, fn, text in (("sweep", _cmd_sweep, "run every job of a study file into one table"),
+                           ("optimize", _cmd_optimize, "CMA-ES over a study's optimize: params")):
+        s = sub.add_parser(name, help=text)
+        s.add_argument("study")
+        s.add_argument("--out", help="default runs/studies/STUDY (or STUDY-opt)")
+        s.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+        s.add_argument("--scheduler", help="a Dask scheduler, tcp://HOST:PORT or a scheduler "
+                                           "file, instead of local workers")
+        s.add_argument("--resume", action="store_true", help="skip the jobs already done")
+        s.add_argument("--no-progress", action="store_true", help="no progress bar")
+        s.set_defaults(fn=fn)
 
     s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
     s.add_argument("name", choices=("reflex", "hybrid"))
     s.add_argument("--out", help="default runs/experiments/NAME")
-    s.add_argument("--duration", type=float, default=60.0, help="flat-ground runs (s)")
-    s.add_argument("--seeds", help="comma-separated noise seeds (default 0,1,2,3,4)")
-    s.add_argument("--workers", type=int, default=2)
+    s.add_argument("--duration", type=_positive_seconds(MAX_DURATION_S), default=60.0,
+                   help="flat-ground runs (s)")
+    s.add_argument("--seeds", type=_seeds, help="comma-separated noise seeds (default 0,1,2,3,4)")
+    s.add_argument("--workers", type=_ranged(int, 1, 64), default=2)
     s.set_defaults(fn=_cmd_experiment)
 
     s = sub.add_parser("learn-predictor", help="learn the CPG's motoneuron map from a "
                                                "passive run (records cpg.phase, *.psi, mu_gc.mu)")
     s.add_argument("run_dir")
     s.add_argument("-o", "--output", required=True)
-    s.add_argument("--start", type=float, default=10.0, help="ignore the run before (s)")
-    s.add_argument("--bins", type=int, default=64)
-    s.add_argument("--smooth", type=int, default=1, help="circular moving average (bins)")
-    s.add_argument("--margin", type=float, default=1.1,
+    s.add_argument("--start", type=_ranged(float, 0.0, MAX_DURATION_S), default=10.0,
+                   help="ignore the run before (s)")
+    s.add_argument("--bins", type=_ranged(int, 2, 4096), default=64)
+    s.add_argument("--smooth", type=_ranged(int, 1, 4096), default=1,
+                   help="circular moving average (bins)")
+    s.add_argument("--margin", type=_ranged(float, 0.0, 10.0, lo_open=True), default=1.1,
                    help="omega = margin x 2 pi / step period (default 1.1, FEASIBILITY.md)")
-    s.add_argument("--load-ratio", type=float, default=0.95,
+    s.add_argument("--load-ratio", type=_ranged(float, 0.0, 10.0, lo_open=True), default=0.95,
                    help="sigma = ratio x omega / mean stance GRF (default 0.95)")
     s.set_defaults(fn=_cmd_learn_predictor)
 
     s = sub.add_parser("cpg-report", help="Tables 7.5 and 7.6 from a passive run")
     s.add_argument("run_dir")
-    s.add_argument("--start", type=float, default=10.0)
+    s.add_argument("--start", type=_ranged(float, 0.0, MAX_DURATION_S), default=10.0)
     s.set_defaults(fn=_cmd_cpg_report)
 
     s = sub.add_parser("render", help="replay a run folder offscreen into a video")
     s.add_argument("run_dir")
     s.add_argument("-o", "--output", default="walk.mp4")
-    s.add_argument("--fps", type=int, default=30)
+    s.add_argument("--fps", type=_ranged(int, 1, 240), default=30)
     s.set_defaults(fn=_cmd_render)
 
     s = sub.add_parser("view", help="MuJoCo's interactive viewer on a model or a run")
@@ -297,16 +480,97 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """The command line; returns the exit code (0 ok, 2 user mistake, 1 bug, 130 interrupt)."""
+    from .signals import install
+
+    restore = install()  # first: SIGTERM now ends a command as Ctrl-C does
     try:
+        return _main(argv)
+    finally:
+        restore()
+
+
+def _main(argv: list[str] | None) -> int:
+    args = None
+    try:
+        args = build_parser().parse_args(argv)
+        if getattr(args, "prepare", None):
+            args.prepare(args)
         from blocks.block import load_plugins
 
         load_plugins(args.plugin)
         return args.fn(args)
-    except GraphError as exc:
-        for problem in exc.problems:
-            print(problem, file=sys.stderr)
+    except BaseException as exc:  # noqa: BLE001 - the one boundary of the command
+        return _boundary(args, exc)
+
+
+def _boundary(args, exc: BaseException) -> int:
+    """One line per user mistake (exit 2); a traceback only for a bug in blocks (exit 1)."""
+    interrupt = _interrupt_in(exc)
+    if interrupt is not None:
+        from .signals import signal_name
+
+        # an exec() of a string that a signal cut short (dataclasses and namedtuples do that
+        # while modules import) leaves CPython's "unhandled Ctrl-C" flag set, and the process
+        # would then kill itself with SIGINT at exit; a complete exec() clears the flag
+        exec("pass")
+        hook = getattr(args, "on_interrupt", None)
+        if hook is not None:
+            return hook(args, signal_name(interrupt))
+        print(f"interrupted ({signal_name(interrupt)})", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    if isinstance(exc, SystemExit):  # --help, or a command that exits on purpose
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    cleanup = getattr(args, "on_error", None)
+    if cleanup is not None:
+        cleanup()
+    lines = _user_lines(args, exc)
+    if lines is not None:
+        for line in lines:
+            print(line, file=sys.stderr)
         return EXIT_USER
-    except (FileNotFoundError, AnalysisError) as exc:
-        print(f"blocks {args.command}: {exc}", file=sys.stderr)
-        return EXIT_USER
+    import traceback
+
+    traceback.print_exception(exc)
+    print(f"blocks: {BUG}", file=sys.stderr)
+    return EXIT_BUG
+
+
+def _interrupt_in(exc: BaseException | None) -> KeyboardInterrupt | None:
+    """The KeyboardInterrupt behind ``exc``: itself, or one that Python wrapped while
+    importing (e.g. a RuntimeError from __set_name__ caused by a signal)."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
+def _user_lines(args, exc: BaseException) -> list[str] | None:
+    """The lines a user-facing exception prints, or None for a bug."""
+    from .outdir import OutError
+
+    command = f"blocks {getattr(args, 'command', '') or ''}".strip()
+    if isinstance(exc, _UsageError | OutError):
+        return [_one_line(str(exc))]
+    try:
+        from blocks.errors import UserError, one_line
+    except BaseException:  # noqa: BLE001 - the package itself cannot load: a bug
+        return None
+    if isinstance(exc, UserError):
+        return exc.lines()
+    from oncilla_blocks.analysis import AnalysisError
+
+    if isinstance(exc, AnalysisError):
+        return [one_line(f"{command}: {exc}")]
+    if isinstance(exc, OSError) and exc.filename is not None:
+        return [one_line(f"{exc.filename}: {exc.strerror or exc}")]
+    if isinstance(exc, MemoryError):
+        return [f"{command}: out of memory; try a shorter --duration or fewer --record"]
+    return None
+
+
+def _one_line(text: str) -> str:
+    return text.replace("\r", "\\r").replace("\n", "\\n")

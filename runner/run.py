@@ -25,6 +25,9 @@ from blocks.plan import unmatched_patterns
 from blocks.profile import profile_of
 from blocks.spec import parse_duration
 
+from .outdir import ensure
+from .signals import deferred
+
 
 @dataclass
 class RunOptions:
@@ -50,14 +53,19 @@ def _git_revision() -> str | None:
         return None
 
 
+def apply_disturbances(res, noise: float, sensor_delay: str, terrain: str | None) -> None:
+    """The command line's terrain, noise and sensor delay, applied to a resolved graph."""
+    if terrain:
+        _set_on_boundaries(res, "terrain", terrain)
+    add_noise(res, noise)
+    if parse_duration(sensor_delay) > 0:
+        add_delay(res, sensor_delay)
+
+
 def prepare(opts: RunOptions):
     """Resolve, disturb, then apply --set (so it reaches the inserted noise nodes too)."""
     res = resolve(opts.graph)
-    if opts.terrain:
-        _set_on_boundaries(res, "terrain", opts.terrain)
-    add_noise(res, opts.noise)
-    if parse_duration(opts.sensor_delay) > 0:
-        add_delay(res, opts.sensor_delay)
+    apply_disturbances(res, opts.noise, opts.sensor_delay, opts.terrain)
     apply_sets(res, list(opts.sets))
     return res, build(res)
 
@@ -87,9 +95,10 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
 
         raise GraphError([Problem("--record", None, f"pattern '{p}' matches no signal")
                           for p in missing])
-    out = Path(opts.out or f"runs/{Path(opts.graph).stem}-{time.strftime('%Y%m%d-%H%M%S')}")
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(out / "graph.resolved.yaml", resolved_yaml(res))
+    # a folder claimed by `blocks run` is created (or cleared, with --force) only now
+    out = ensure(opts.out or f"runs/{Path(opts.graph).stem}-{time.strftime('%Y%m%d-%H%M%S')}")
+    with deferred():
+        write_text(out / "graph.resolved.yaml", resolved_yaml(res))
     sim = Simulator(graph, mode=opts.mode, record=patterns)
     timing = {"load_s": time.perf_counter() - clock}
     compiled = sim.prepare()
@@ -98,37 +107,41 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
         result = sim.run(opts.duration)
     finally:
         sim.close()
-    timing.update(compiled)
-    timing["simulate_s"] = result.wall_s
-    run = {
-        "graph": opts.graph, "status": result.status, "reason": result.reason,
-        "fall_time_s": result.duration_s if result.status == "fell" else None,
-        "duration_s": result.duration_s, "requested_s": opts.duration, "seed": opts.seed,
-        "dt": graph.dt, "mode": opts.mode, "backend": sim.backend, "noise": opts.noise,
-        "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
-        "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
-            resolved_yaml(res).encode()).hexdigest(),
-        "structure": sim.structure,
-        "boundary": plant, "boundary_type": graph.nodes[plant].cls.type_name if plant else None,
-        "roles": dict(res.spec.roles),
-        "git_revision": _git_revision(), "python": platform.python_version(),
-        "versions": {p: version(p) for p in ("numpy", "mujoco", "pydantic", "networkx")},
-        "files": res.files, "timing": timing,
-    }
-    traces = dict(result.traces)
-    if profile is not None:
-        traces.update(profile.standard_traces(result.traces, plant, graph.dt, result.steps))
-    else:
-        traces["t"] = np.arange(result.steps) * graph.dt
-    start = time.perf_counter()
-    write_npz(out / "traces.npz", traces)
-    write_json(out / "run.json", run)
-    timing["write_s"] = time.perf_counter() - start
-    if profile is not None:
+    # the stepping is over: a signal now waits until traces.npz and run.json are complete
+    # (then `blocks run` marks run.json 'interrupted', keeping every step)
+    with deferred():
+        timing.update(compiled)
+        timing["simulate_s"] = result.wall_s
+        run = {
+            "graph": opts.graph, "status": result.status, "reason": result.reason,
+            "fall_time_s": result.duration_s if result.status == "fell" else None,
+            "duration_s": result.duration_s, "requested_s": opts.duration, "seed": opts.seed,
+            "dt": graph.dt, "mode": opts.mode, "backend": sim.backend, "noise": opts.noise,
+            "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
+            "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
+                resolved_yaml(res).encode()).hexdigest(),
+            "structure": sim.structure,
+            "boundary": plant, "boundary_type": graph.nodes[plant].cls.type_name if plant else None,
+            "roles": dict(res.spec.roles),
+            "git_revision": _git_revision(), "python": platform.python_version(),
+            "versions": {p: version(p) for p in ("numpy", "mujoco", "pydantic", "networkx")},
+            "files": res.files, "timing": timing,
+        }
+        traces = dict(result.traces)
+        if profile is not None:
+            traces.update(profile.standard_traces(result.traces, plant, graph.dt, result.steps))
+        else:
+            traces["t"] = np.arange(result.steps) * graph.dt
+        start = time.perf_counter()
+        write_npz(out / "traces.npz", traces)
+        write_json(out / "run.json", run)
+        timing["write_s"] = time.perf_counter() - start
+    if profile is not None and result.steps >= 2:  # fewer samples: nothing to analyse
         profile.analyze(out, timing=timing, figures=opts.report)
         if opts.video:
             start = time.perf_counter()
             profile.render(out, out / "walk.mp4")
             timing["video_s"] = time.perf_counter() - start
-        write_json(out / "run.json", run)
+        with deferred():
+            write_json(out / "run.json", run)
     return out, run
