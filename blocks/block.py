@@ -312,6 +312,17 @@ def load_plugins(specs: list[str] | tuple[str, ...] = ()) -> list[str]:
     return [load_plugin(s) for s in [*env, *specs]]
 
 
+def _interrupted(exc: BaseException) -> bool:
+    """Whether a KeyboardInterrupt is anywhere in the exception's chain."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def registry() -> dict[str, type[Block]]:
     """All block types: the standard library plus every ``blocks.types`` entry point."""
     global _ENTRY_POINTS_LOADED
@@ -325,5 +336,8 @@ def registry() -> dict[str, type[Block]]:
                 ep.load()
                 PLUGINS[ep.name] = "entry point"
             except Exception as exc:  # a broken plugin must not break unrelated graphs
+                if _interrupted(exc):   # Ctrl-C or SIGTERM inside an extension's import
+                    _ENTRY_POINTS_LOADED = False
+                    raise KeyboardInterrupt from exc
                 PLUGIN_PROBLEMS[ep.name] = f"{type(exc).__name__}: {exc}"
     return REGISTRY

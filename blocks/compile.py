@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .kernel import inline
-from .plan import Arg, Plan, Ref
+from .plan import Arg, Plan, Ref, structure_key
 
 try:  # numba is optional: the generated source is plain Python either way
     import numba
@@ -138,7 +138,7 @@ class Compiled:
     step: object            # the step function (a numba dispatcher, or plain Python)
     source: str
     backend: str            # 'numba' or 'python'
-    digest: str             # the structure key: one compilation per digest
+    digest: str             # the structure key (plan.structure_key): one compilation each
 
 
 _LOADED: dict[tuple[str, bool], Compiled] = {}
@@ -146,11 +146,12 @@ _LOADED: dict[tuple[str, bool], Compiled] = {}
 
 def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
     """The fused step for the plan's structure (machine code cached on disk and in memory)."""
+    use_numba = use_numba and numba is not None
+    structure = structure_key(plan)
+    if (structure, use_numba) in _LOADED:
+        return _LOADED[(structure, use_numba)]
     source = generate_source(plan)
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
-    use_numba = use_numba and numba is not None
-    if (digest, use_numba) in _LOADED:
-        return _LOADED[(digest, use_numba)]
     path = cache_dir() / f"step_{digest}.py"
     if not path.exists():
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
@@ -165,10 +166,10 @@ def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
         spec.loader.exec_module(module)
     if use_numba:
         compiled = Compiled(numba.njit(cache=True, error_model="numpy")(module.step), source,
-                            "numba", digest)
+                            "numba", structure)
     else:
-        compiled = Compiled(module.step, source, "python", digest)
-    _LOADED[(digest, use_numba)] = compiled
+        compiled = Compiled(module.step, source, "python", structure)
+    _LOADED[(structure, use_numba)] = compiled
     return compiled
 
 
@@ -193,9 +194,10 @@ def warm(dispatcher, *args) -> tuple[str, float]:
 def generate_driver(shapes: list[tuple[int, bool]], chunk: int) -> str:
     """The compiled run loop: every boundary's LoopIO and the fused step, ``count`` steps.
 
-    Returns (steps done, index of the boundary that stopped or -1, its stop code).
+    Returns (steps done, index of the boundary that stopped or -1, its stop code); PROG[0]
+    holds the steps finished so far, so an interrupt between chunks loses no count.
     """
-    params = ["n0", "k0", "count", "dt", "S", "P", "W", "REC"]
+    params = ["n0", "k0", "count", "dt", "S", "P", "W", "REC", "PROG"]
     calls_read, calls_write, calls_check, bufs = [], [], [], []
     for b, (n_args, external) in enumerate(shapes):
         extra = "".join(f", A{b}_{j}" for j in range(n_args))
@@ -217,6 +219,7 @@ def generate_driver(shapes: list[tuple[int, bool]], chunk: int) -> str:
              f"        step(n, n * dt, S, P, W, n % {chunk}, REC, k0 + k{buf_args})",
              *calls_write,
              *calls_check,
+             "        PROG[0] = k0 + k + 1   # steps finished, readable after a Ctrl-C",
              "    return count, -1, 0"]
     return "\n".join(lines) + "\n"
 

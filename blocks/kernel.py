@@ -37,6 +37,7 @@ class KernelError(TypeError):
         self.message, self.file, self.line = message, file, line
 
 
+@cache
 def _origin(fn) -> tuple[str, int]:
     try:
         return inspect.getsourcefile(fn) or "", inspect.getsourcelines(fn)[1]

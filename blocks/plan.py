@@ -269,11 +269,37 @@ def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -
     return plan
 
 
-def structure_key(plan: Plan) -> str:
-    """Identifies the plan's structure: equal keys share one compiled step and one layout."""
-    from .compile import generate_source
+def _kernel_stamp(fn) -> str:
+    """Which function (and which version of its file) a call runs."""
+    import inspect
 
-    return hashlib.sha256(generate_source(plan).encode()).hexdigest()[:16]
+    try:
+        source = inspect.getsourcefile(fn) or ""
+        stamp = _FILE_STAMPS.get(source)
+        if stamp is None:
+            with open(source, "rb") as fh:
+                stamp = hashlib.sha256(fh.read()).hexdigest()[:12]
+            _FILE_STAMPS[source] = stamp
+    except (OSError, TypeError):
+        stamp = ""
+    return f"{fn.__module__}.{fn.__qualname__}@{stamp}"
+
+
+_FILE_STAMPS: dict[str, str] = {}
+
+
+def structure_key(plan: Plan) -> str:
+    """Identifies the plan's structure (everything but the values in P and S): plans with
+    equal keys share one compiled step. Cheap: no source is generated."""
+    calls = [(c.which, c.lane, _kernel_stamp(plan.kernel(c)), c.targets,
+              tuple((k, a.kind, a.index, a.length, a.terms, a.default)
+                    for k, a in c.args.items()))
+             for c in (*plan.outputs, *plan.updates)]
+    data = (plan.graph.dt, tuple(plan.fused), calls, tuple(plan.boundary_reads),
+            tuple((b, i, a.terms, a.default) for b, i, a in plan.boundary_writes),
+            tuple(plan.rings), tuple(plan.record_col.items()), plan.n_params,
+            len(plan.state_init), plan.n_noise)
+    return hashlib.sha256(repr(data).encode()).hexdigest()[:16]
 
 
 def unmatched_patterns(graph: Graph, patterns) -> list[str]:

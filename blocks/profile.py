@@ -27,6 +27,10 @@ class RunProfile:
                         steps: int) -> dict[str, np.ndarray]:
         return {"t": np.arange(steps) * dt}
 
+    def metrics(self, traces: dict[str, np.ndarray], run: dict, window=None) -> dict:
+        """Metrics of a run held in memory (standard traces included), as metrics.json."""
+        return {"status": run.get("status")}
+
     def analyze(self, run_dir: Path, window=None, timing: dict | None = None,
                 figures: bool = True) -> dict | None:
         """Metrics (and, with figures, the report) of a finished run folder; may add its own

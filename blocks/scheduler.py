@@ -22,7 +22,7 @@ from .compile import compile_driver, compile_step, numba, warm
 from .errors import GraphError, Problem
 from .graph import Graph
 from .interpret import InterpretedStep
-from .plan import Plan, make_plan
+from .plan import Plan, make_plan, structure_key
 
 NOISE_CHUNK = 4096
 MAX_TRACE_BYTES = 4 * 2**30   # recorded signals live in memory until the run is written
@@ -55,34 +55,40 @@ class Simulator:
             compiled = compile_step(self.plan, use_numba)
             self.step_fn, self.source, self.backend = (compiled.step, compiled.source,
                                                        compiled.backend)
-            self.structure = compiled.digest
         else:
             self.step_fn, self.source, self.backend = InterpretedStep(self.plan), "", "python"
-            self.structure = ""
+        self.structure = structure_key(self.plan)
         self._driver = None
+        self._progress = np.zeros(1, dtype=np.int64)
         self._use_driver = mode == "compiled" and self.backend == "numba"
         self.set_graph(graph)
 
     # -- parameters ----------------------------------------------------------------------
-    def set_graph(self, graph: Graph) -> None:
+    def set_graph(self, graph: Graph, plan: Plan | None = None) -> None:
         """Take parameters, weights, initial values and boundary settings from ``graph``,
-        which must have this simulator's structure; nothing is recompiled."""
+        which must have this simulator's structure (``plan``: its plan, if made already);
+        nothing is recompiled, and boundary blocks are rebuilt only if their settings
+        changed."""
         if hasattr(self, "graph"):
-            other = make_plan(graph, [f"{n}.{p}" for n, p in self.plan.record])
-            key = compile_step(other, self.backend == "numba").digest \
-                if self.mode == "compiled" else None
-            if key != (self.structure or None) or other.n_params != self.plan.n_params:
+            other = plan or make_plan(graph, [f"{n}.{p}" for n, p in self.plan.record])
+            if structure_key(other) != structure_key(self.plan):
                 raise ValueError("set_params: the new values change the graph's structure "
                                  "(nodes, edges, lanes, delays or table sizes); build a new "
                                  "Simulator")
-            self.close()
+        old = getattr(self, "blocks", {})
         self.graph = graph
         self.plan.graph = graph
         self.P = self.plan.param_vector(graph)
         self.state0 = self.plan.state_vector(graph)
-        self.blocks = {nid: graph.nodes[nid].cls(graph.nodes[nid].params[0],
-                                                  graph.nodes[nid].lanes, graph.dt)
-                       for nid in self.plan.boundary}
+        blocks = {}
+        for nid in self.plan.boundary:
+            node = graph.nodes[nid]
+            same = nid in old and old[nid].params == node.params[0]
+            blocks[nid] = old.pop(nid) if same else node.cls(node.params[0], node.lanes,
+                                                               graph.dt)
+        for block in old.values():
+            block.close()
+        self.blocks = blocks
         self._buffers = tuple(buf for nid in self.plan.boundary
                               for buf in (self.blocks[nid].out_buffer,
                                           self.blocks[nid].in_buffer))
@@ -124,7 +130,7 @@ class Simulator:
         return np.full((steps, self.plan.n_record), np.nan)
 
     def _driver_args(self, rec, k0: int, count: int) -> tuple:
-        args = [self.n, k0, count, self.graph.dt, self.S, self.P, self.W, rec]
+        args = [self.n, k0, count, self.graph.dt, self.S, self.P, self.W, rec, self._progress]
         for block, loop in zip(self.blocks.values(), self._loops, strict=True):
             args += [block.out_buffer, block.in_buffer]
             if loop.external is not None:
@@ -181,19 +187,27 @@ class Simulator:
         return RunResult(status, reason, done, dt, traces, wall)
 
     def _run_compiled(self, rec, steps: int) -> tuple[str, str, int]:
+        """Chunks of the compiled loop; the loop itself counts finished steps in _progress,
+        so a Ctrl-C or SIGTERM between (or during) chunks keeps an exact count."""
         self._done = 0
+        self._progress[0] = 0
+        n0 = self.n
         blocks = list(self.blocks.values())
-        while self._done < steps:
-            wrow = self.n % NOISE_CHUNK
-            if wrow == 0 and self.plan.n_noise:
-                self.W[:] = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
-            count = min(steps - self._done, NOISE_CHUNK - wrow)
-            ran, who, code = self._driver(*self._driver_args(rec, self._done, count))
-            self._done += ran
-            self.n += ran
-            if who >= 0:
-                status = blocks[who].stop(code, self.n)
-                return status, blocks[who].stop_reason, self._done
+        try:
+            while self._done < steps:
+                wrow = self.n % NOISE_CHUNK
+                if wrow == 0 and self.plan.n_noise:
+                    self.W[:] = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
+                count = min(steps - self._done, NOISE_CHUNK - wrow)
+                ran, who, code = self._driver(*self._driver_args(rec, self._done, count))
+                self._done += ran
+                self.n = n0 + self._done
+                if who >= 0:
+                    return blocks[who].stop(code, self.n), blocks[who].stop_reason, self._done
+        except KeyboardInterrupt:
+            self._done = int(self._progress[0])
+            self.n = n0 + self._done
+            raise
         return "completed", "", self._done
 
     def _run_python(self, rec, steps: int, stop_on_boundary: bool) -> tuple[str, str, int]:

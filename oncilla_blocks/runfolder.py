@@ -53,6 +53,12 @@ class OncillaProfile(RunProfile):
     def standard_traces(self, traces, nid, dt, steps):
         return standard_traces(traces, nid, dt)
 
+    def metrics(self, traces, run, window=None):
+        s = Settings()
+        if window:
+            s.window_start_s, s.window_end_s = window
+        return compute_metrics(traces, run, s)
+
     def analyze(self, run_dir, window=None, timing=None, figures=True):
         from .report import write_report
 
@@ -60,10 +66,7 @@ class OncillaProfile(RunProfile):
         run_dir = Path(run_dir)
         run = json.loads((run_dir / "run.json").read_text())
         tr = load_traces(run_dir)
-        s = Settings()
-        if window:
-            s.window_start_s, s.window_end_s = window
-        metrics = compute_metrics(tr, run, s)
+        metrics = self.metrics(tr, run, window)
         write_json(run_dir / "metrics.json", metrics)
         middle = time.perf_counter()
         if figures:

@@ -1,0 +1,367 @@
+"""Study files: a declarative set of runs (graphs x conditions x grid x seeds), validated with
+located messages like graph files, and expanded into jobs.
+
+```yaml
+description: model 11 at several CPG shares under noise
+graphs: {reflex: ../graphs/reflex.yaml, m11: ../graphs/hybrid/model11.yaml}
+duration: 60                 # s per run
+window: [10, 60]             # analysis window (s)
+seeds: [0, 1, 2]
+conditions:                  # named disturbances; each run uses one
+  clean: {}
+  noise: {noise: 0.05, sets: ["predictor.file=../graphs/hybrid/predictor_noise.json"]}
+grid:                        # the cartesian product of the axes
+  share: [0.2, 0.4, 0.6]     # an axis not used in a template is a --set key
+  mn: [stance, swing]        # an axis used in a template ...
+sets: ["blend_{mn}.start=6"] # ... fills it: --set templates, one per job
+metrics: [speed_mps, reward, T_st_sd_mean]   # kept columns (default: every scalar)
+keep: {runs: false, figures: false}
+figures: [{metric: reward, x: share, y: graph}]
+```
+
+Paths are relative to the study file. A condition's ``sets`` apply to the graphs that have
+the node they name (a predictor map means nothing to the reflex graph); a key that no graph
+of the study has is an error. Every distinct value of every axis is validated against the
+graphs before any job runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import string
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from blocks.errors import GraphError, Problem, suggest
+from blocks.loader import _line_of
+from blocks.yamlsafe import LineDict, load_yaml
+
+Scalar = float | int | bool | str
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Condition(_Strict):
+    """Disturbances of one named condition."""
+
+    noise: float = Field(0.0, ge=0.0, le=1.0, description="noise, share of each port range")
+    sensor_delay: str = Field("0", description="delay from sensors, e.g. 12ms")
+    terrain: str | None = Field(None, description="terrain of the plant (its 'terrain' param)")
+    sets: list[str] = Field(default_factory=list,
+                            description="--set overrides for the graphs that have the node")
+
+    @field_validator("sensor_delay", mode="before")
+    @classmethod
+    def _delay_text(cls, v):
+        return str(v) if isinstance(v, int | float) and not isinstance(v, bool) else v
+
+
+class Keep(_Strict):
+    runs: bool = Field(False, description="write a run folder (traces, run.json, metrics)")
+    figures: bool = Field(False, description="and its report with figures")
+
+
+class Figure(_Strict):
+    metric: str = Field(description="a column of the results table")
+    x: str = Field(description="a job key (graph, condition, seed or a grid axis)")
+    y: str | None = Field(None, description="a second key: a heat map; none: bars over x")
+
+
+class OptParam(_Strict):
+    key: str = Field(description="a --set key, e.g. blend_stance.share")
+    lo: float
+    hi: float
+    x0: float | None = Field(None, description="start value (default: the middle)")
+
+
+class Optimize(_Strict):
+    """CMA-ES over declared parameters (``blocks optimize``)."""
+
+    graph: str = Field(description="the graph (a name of graphs) to optimise")
+    condition: str | None = Field(None, description="default: the first condition")
+    params: list[OptParam] = Field(min_length=1)
+    objective: str = Field(description="an expression of metrics to minimise, e.g. "
+                                       "'T_st_sd_mean + 1.0 * fell'")
+    seeds: list[int] = Field(default_factory=lambda: [0])
+    popsize: int = Field(8, ge=2, le=256)
+    generations: int = Field(10, ge=1, le=1000)
+    sigma0: float = Field(0.25, gt=0.0, le=1.0, description="initial step, share of range")
+    rng_seed: int = Field(1, ge=1, description="seed of the CMA-ES sampler")
+
+
+class StudySpec(_Strict):
+    description: str = ""
+    graphs: dict[str, str] | list[str] = Field(description="graph files (names -> paths)")
+    duration: float = Field(60.0, gt=0.0, le=3600.0, description="seconds per run")
+    window: tuple[float, float] | None = Field(None, description="analysis window [a, b] s")
+    seeds: list[int] = Field(default_factory=lambda: [0])
+    conditions: dict[str, Condition] = Field(default_factory=lambda: {"clean": Condition()})
+    grid: dict[str, list[Scalar]] = Field(default_factory=dict)
+    sets: list[str] = Field(default_factory=list, description="--set templates of grid axes")
+    metrics: list[str] = Field(default_factory=list, description="kept columns (default all)")
+    keep: Keep = Field(default_factory=Keep)
+    figures: list[Figure] = Field(default_factory=list)
+    optimize: Optimize | None = None
+
+    @field_validator("seeds")
+    @classmethod
+    def _seeds(cls, v):
+        if not v or any(s < 0 or s >= 2**32 for s in v):
+            raise ValueError("seeds are 0 .. 2**32 - 1, at least one")
+        return v
+
+    @field_validator("grid")
+    @classmethod
+    def _grid(cls, v):
+        for axis, values in v.items():
+            if not values:
+                raise ValueError(f"axis '{axis}' has no values")
+            for x in values:
+                if isinstance(x, float) and not math.isfinite(x):
+                    raise ValueError(f"axis '{axis}': {x} is not a finite number")
+        return v
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run of a study: everything that decides its result."""
+
+    graph_name: str
+    graph: str                  # absolute path
+    condition: str
+    seed: int
+    point: tuple                # ((axis, value), ...) in grid order
+    sets: tuple[str, ...]       # every --set, condition's included
+    noise: float
+    sensor_delay: str
+    terrain: str | None
+    duration: float
+    window: tuple[float, float] | None
+
+    @property
+    def key(self) -> str:
+        """A hash of what decides the result: the resume key of the results table."""
+        data = [self.graph, self.sets, self.noise, self.sensor_delay, self.terrain,
+                self.seed, self.duration, self.window]
+        return hashlib.sha256(json.dumps(data, default=str).encode()).hexdigest()[:16]
+
+    def columns(self) -> dict[str, Any]:
+        return {"job": self.key, "graph": self.graph_name, "condition": self.condition,
+                "seed": self.seed, **dict(self.point)}
+
+
+@dataclass
+class Study:
+    spec: StudySpec
+    file: Path
+    graphs: dict[str, Path] = field(default_factory=dict)
+    raw: LineDict | None = None
+
+    @property
+    def name(self) -> str:
+        return self.file.stem
+
+    def jobs(self) -> list[Job]:
+        axes = list(self.spec.grid)
+        out = []
+        for gname, gpath in self.graphs.items():
+            for cname, cond in self.spec.conditions.items():
+                cond_sets = _applicable(cond.sets, self._nodes_of(gname))
+                for values in itertools.product(*(self.spec.grid[a] for a in axes)):
+                    point = tuple(zip(axes, values, strict=True))
+                    for seed in self.spec.seeds:
+                        out.append(Job(gname, str(gpath), cname, seed, point,
+                                       tuple(cond_sets + self.point_sets(point)), cond.noise,
+                                       cond.sensor_delay, cond.terrain, self.spec.duration,
+                                       self.spec.window))
+        return out
+
+    def template_axes(self) -> set[str]:
+        used = set()
+        for text in self.spec.sets:
+            used |= {f for _, f, _, _ in string.Formatter().parse(text) if f}
+        return used
+
+    def point_sets(self, point: tuple) -> list[str]:
+        values = dict(point)
+        templated = self.template_axes()
+        direct = [f"{axis}={_yaml_value(v)}" for axis, v in point if axis not in templated]
+        return direct + [t.format(**values) for t in self.spec.sets]
+
+    _node_cache: dict = field(default_factory=dict)
+
+    def _nodes_of(self, gname: str) -> set[str]:
+        if gname not in self._node_cache:
+            from blocks.loader import resolve
+
+            res = resolve(self.graphs[gname])
+            self._node_cache[gname] = set(res.spec.nodes) | set(res.spec.constants) | {
+                e.name for e in res.spec.edges if e.name}
+        return self._node_cache[gname]
+
+
+def _yaml_value(v) -> str:
+    return json.dumps(v) if isinstance(v, str) else repr(v) if isinstance(v, float) else str(v)
+
+
+def _applicable(sets: list[str], nodes: set[str]) -> list[str]:
+    """The condition sets whose node (or constant) the graph has."""
+    return [s for s in sets if s.split("=", 1)[0].split(".", 1)[0] in nodes]
+
+
+_FIELDS = {"study": list(StudySpec.model_fields), "condition": list(Condition.model_fields),
+           "keep": list(Keep.model_fields), "figure": list(Figure.model_fields),
+           "optimize": list(Optimize.model_fields), "param": list(OptParam.model_fields)}
+
+
+def _section(loc: tuple) -> str:
+    if loc[:1] == ("conditions",) and len(loc) >= 3:
+        return "condition"
+    if loc[:1] in (("keep",), ("figures",)):
+        return "keep" if loc[0] == "keep" else "figure"
+    if loc[:1] == ("optimize",):
+        return "param" if len(loc) >= 4 and loc[1] == "params" else "optimize"
+    return "study"
+
+
+def _problems(exc: ValidationError, raw: LineDict, file: str) -> list[Problem]:
+    problems = []
+    for err in exc.errors():
+        loc = tuple(err["loc"])
+        where = ".".join(str(p) for p in loc)
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = f"unknown key '{loc[-1]}'{suggest(loc[-1], _FIELDS[_section(loc)])}"
+        elif err["type"] == "missing":
+            msg = f"missing required key '{loc[-1]}'"
+        line = _line_of(raw, loc)
+        if any(p.line == line and where in p.message for p in problems):
+            continue
+        problems.append(Problem(file, line, f"{where}: {msg}"))
+    return problems
+
+
+def load_study(path: str | Path) -> Study:
+    """Parse and check a study file; raises GraphError with every located problem."""
+    path = Path(path)
+    raw = load_yaml(path)
+    file = str(path)
+    try:
+        spec = StudySpec.model_validate(dict(raw))
+    except ValidationError as exc:
+        raise GraphError(_problems(exc, raw, file)) from None
+    graphs = spec.graphs if isinstance(spec.graphs, dict) else {
+        Path(g).stem: g for g in spec.graphs}
+    study = Study(spec, path, {}, raw)
+    problems = []
+    for name, rel in graphs.items():
+        gpath = (path.resolve().parent / rel).resolve()
+        if not gpath.is_file():
+            problems.append(Problem(file, _line_of(raw, ("graphs", name)) if isinstance(
+                spec.graphs, dict) else _line_of(raw, ("graphs",)),
+                f"graphs: no graph file '{rel}' (paths are relative to the study file)"))
+        study.graphs[name] = gpath
+    if problems:
+        raise GraphError(problems)
+    _check_references(study, raw, file)
+    return study
+
+
+def _rel_sets(study: Study, sets: list[str]) -> list[str]:
+    """'key=./x' or '../x' path values are relative to the study file."""
+    out = []
+    for item in sets:
+        key, eq, value = item.partition("=")
+        if eq and value.startswith(("./", "../")):
+            value = str((study.file.resolve().parent / value).resolve())
+        out.append(f"{key}{eq}{value}")
+    return out
+
+
+def _check_references(study: Study, raw: LineDict, file: str) -> None:
+    """Templates, condition sets and every axis value against the graphs, before any job."""
+    from blocks.graph import build
+    from blocks.loader import apply_sets, resolve
+
+    from .run import apply_disturbances
+
+    spec = study.spec
+    problems: list[Problem] = []
+    for cond in spec.conditions.values():
+        cond.sets = _rel_sets(study, cond.sets)
+    known_axes = set(spec.grid)
+    for i, text in enumerate(spec.sets):
+        try:
+            fields = {f for _, f, _, _ in string.Formatter().parse(text) if f}
+        except ValueError as exc:
+            problems.append(Problem(file, _line_of(raw, ("sets", i)), f"sets: {exc}"))
+            continue
+        for f in fields - known_axes:
+            problems.append(Problem(file, _line_of(raw, ("sets", i)),
+                                    f"sets: '{{{f}}}' is not a grid axis"
+                                    f"{suggest(f, known_axes)}"))
+    for cname, cond in spec.conditions.items():
+        for j, item in enumerate(cond.sets):
+            head = item.split("=", 1)[0].split(".", 1)[0]
+            if not any(head in study._nodes_of(g) for g in study.graphs):
+                problems.append(Problem(file, _line_of(raw, ("conditions", cname, "sets", j)),
+                                        f"conditions.{cname}.sets: no graph of the study has "
+                                        f"'{head}'"))
+    opt = spec.optimize
+    if opt is not None and opt.graph not in study.graphs:
+        problems.append(Problem(file, _line_of(raw, ("optimize", "graph")),
+                                f"optimize.graph: '{opt.graph}' is not one of the study's "
+                                f"graphs{suggest(opt.graph, study.graphs)}"))
+    if opt is not None and opt.condition and opt.condition not in spec.conditions:
+        problems.append(Problem(file, _line_of(raw, ("optimize", "condition")),
+                                f"optimize.condition: unknown condition '{opt.condition}'"
+                                f"{suggest(opt.condition, spec.conditions)}"))
+    if problems:
+        raise GraphError(problems)
+    # every distinct axis value, with the other axes at their first value, on every graph
+    first = {a: v[0] for a, v in spec.grid.items()}
+    probes = [dict(first)] + [{**first, a: v} for a, vals in spec.grid.items() for v in vals[1:]]
+    if opt is not None:
+        probes.append({})
+    for gname in study.graphs:
+        for cname, cond in spec.conditions.items():
+            seen = set()
+            for probe in probes:
+                point = tuple(probe.items())
+                sets = _applicable(cond.sets, study._nodes_of(gname)) + study.point_sets(point)
+                if opt is not None and not probe and gname == opt.graph:
+                    sets += [f"{p.key}={p.lo}" for p in opt.params]
+                if tuple(sets) in seen:
+                    continue
+                seen.add(tuple(sets))
+                try:
+                    res = resolve(study.graphs[gname])
+                    apply_disturbances(res, cond.noise, cond.sensor_delay, cond.terrain)
+                    apply_sets(res, sets)
+                    build(res)
+                except GraphError as exc:
+                    line = _axis_line(raw, probe, first)
+                    for p in exc.problems:
+                        problems.append(Problem(file, line, f"graph {gname}, condition "
+                                                            f"{cname}: {p}"))
+                    break
+    if problems:
+        raise GraphError(problems[:20])
+
+
+def _axis_line(raw: LineDict, probe: dict, first: dict) -> int | None:
+    """The line of the grid value this probe varies (else the grid's own line)."""
+    for axis, value in probe.items():
+        if value != first.get(axis) or len(probe) == 1:
+            values = raw.get("grid", {}).get(axis)
+            if isinstance(values, list) and value in values:
+                return _line_of(raw, ("grid", axis, values.index(value)))
+    return _line_of(raw, ("grid",)) or raw.line

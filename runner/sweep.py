@@ -1,0 +1,353 @@
+"""`blocks sweep STUDY.yaml`: every job of a study, in worker processes, into one table.
+
+A worker keeps one compiled simulator per graph structure and only resets it and swaps its
+parameters between jobs (``Simulator.set_graph``): a sweep compiles once per structure, never
+once per value. Each finished job is appended to ``OUT/results.jsonl`` at once (so Ctrl-C,
+a killed worker or a crash keep every finished row), and the table is written as Parquet
+with a CSV copy at the end. ``--resume`` skips jobs whose key (a hash of everything that
+decides the result) is already in the journal. A job that errors or falls is a row with its
+status, never a crashed sweep.
+
+Backends: a local process pool (default, ``--workers N``) or an existing Dask distributed
+cluster (``--scheduler tcp://HOST:PORT`` or a scheduler file); both call ``run_job``.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import time
+import traceback
+from collections.abc import Iterable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .study import Job, Study, load_study
+
+JOURNAL = "results.jsonl"
+TABLE = "results.parquet"
+CSV = "results.csv"
+
+# -- the worker side -------------------------------------------------------------------------
+_RESOLVED: dict[tuple, Any] = {}     # (graph, noise, delay, terrain) -> resolved spec
+_SIMS: dict[str, Any] = {}           # structure key -> Simulator
+_STATS = {"jobs": 0, "compiled": 0}
+
+
+def _resolved(job: Job):
+    from blocks.loader import resolve
+
+    from .run import apply_disturbances
+
+    key = (job.graph, job.noise, job.sensor_delay, job.terrain)
+    if key not in _RESOLVED:
+        res = resolve(job.graph)
+        apply_disturbances(res, job.noise, job.sensor_delay, job.terrain)
+        _RESOLVED[key] = res
+    return copy.deepcopy(_RESOLVED[key])
+
+
+def _simulator(graph, record: list[str]):
+    """A simulator for this graph: the worker's own for its structure, parameters swapped."""
+    from blocks import Simulator
+    from blocks.plan import make_plan, structure_key
+
+    plan = make_plan(graph, record)
+    digest = structure_key(plan)
+    sim = _SIMS.get(digest)
+    if sim is None:
+        sim = Simulator(graph, record=record)
+        _SIMS[digest] = sim
+        _STATS["compiled"] += 1
+    else:
+        sim.set_graph(graph, plan)
+    return sim
+
+
+def flatten(metrics: dict) -> dict[str, Any]:
+    """A metrics dict as scalar columns: per-leg values as LEG.key, means over legs as
+    key_mean (e.g. T_st_sd_mean), phase lags as lag.PAIR."""
+    row: dict[str, Any] = {}
+    for k, v in metrics.items():
+        if (isinstance(v, bool | int | float | str) or v is None) and k != "seed":
+            row[k] = v
+    legs = metrics.get("legs") or {}
+    keys = sorted({k for per in legs.values() for k in per})
+    for k in keys:
+        values = [per[k] for per in legs.values() if per.get(k) is not None]
+        for leg, per in legs.items():
+            row[f"{leg}.{k}"] = per.get(k)
+        short = k.removesuffix("_s")
+        row[f"{short}_mean"] = float(np.mean(values)) if values else None
+    for pair, lag in (metrics.get("phase_lag") or {}).items():
+        row[f"lag.{pair}"] = lag
+    row["fell"] = 1.0 if metrics.get("status") == "fell" else 0.0
+    return row
+
+
+def run_job(job: Job, record_extra: tuple[str, ...] = ()) -> dict[str, Any]:
+    """Run one job in this process; always returns a row (status 'error' on any failure)."""
+    from blocks.graph import build
+    from blocks.loader import apply_sets
+    from blocks.profile import profile_of
+
+    start = time.perf_counter()
+    row: dict[str, Any] = job.columns()
+    try:
+        res = _resolved(job)
+        apply_sets(res, list(job.sets))
+        graph = build(res)
+        plant, profile = profile_of(graph)
+        record = list(record_extra) + (profile.records(graph, plant) if profile else ["*"])
+        sim = _simulator(graph, record)
+        sim.reset(job.seed)
+        setup = time.perf_counter() - start
+        result = sim.run(job.duration)
+        run = {"status": result.status, "reason": result.reason, "seed": job.seed,
+               "duration_s": result.duration_s,
+               "fall_time_s": result.duration_s if result.status == "fell" else None}
+        metrics = {"status": result.status}
+        if profile is not None:
+            traces = dict(result.traces)
+            traces.update(profile.standard_traces(result.traces, plant, graph.dt,
+                                                  result.steps))
+            metrics = profile.metrics(traces, run, job.window)
+        row.update(flatten(metrics))
+        row.update({"status": result.status, "reason": result.reason,
+                    "setup_s": setup, "step_s": result.wall_s})
+    except Exception as exc:  # a job's failure is its row, never the sweep's
+        row.update({"status": "error", "reason": f"{type(exc).__name__}: {exc}",
+                    "traceback": traceback.format_exc(limit=4)})
+    row["wall_s"] = time.perf_counter() - start
+    row["worker_pid"] = os.getpid()
+    _STATS["jobs"] += 1
+    return row
+
+
+def run_job_folder(job: Job, out: str, figures: bool) -> dict[str, Any]:
+    """A job that keeps its run folder: the same run through `blocks run`'s own path."""
+    from .run import RunOptions, execute
+
+    start = time.perf_counter()
+    row: dict[str, Any] = job.columns()
+    try:
+        folder, run = execute(RunOptions(graph=job.graph, duration=job.duration, seed=job.seed,
+                                         out=str(Path(out) / job.key), sets=list(job.sets),
+                                         noise=job.noise, sensor_delay=job.sensor_delay,
+                                         terrain=job.terrain, report=figures))
+        metrics_path = Path(folder) / "metrics.json"
+        metrics = json.loads(metrics_path.read_text()) if metrics_path.exists() else {}
+        if job.window and metrics:
+            from .analyze import analyze_run
+
+            metrics = analyze_run(folder, job.window)
+        row.update(flatten(metrics) if metrics else {})
+        row.update({"status": run["status"], "reason": run["reason"],
+                    "step_s": run["wall_s"], "run_dir": str(folder)})
+    except Exception as exc:
+        row.update({"status": "error", "reason": f"{type(exc).__name__}: {exc}"})
+    row["wall_s"] = time.perf_counter() - start
+    row["worker_pid"] = os.getpid()
+    return row
+
+
+# -- backends --------------------------------------------------------------------------------
+def _pool_map(fn, jobs: list, workers: int) -> Iterator[dict]:
+    """Rows as they finish, from a local pool of ``workers`` processes (spawned: no state
+    shared with the parent but the job)."""
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        pending = {pool.submit(fn, *args) for args in jobs}
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    yield fut.result()
+        except BaseException:
+            for fut in pending:
+                fut.cancel()
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+
+
+def _dask_map(fn, jobs: list, scheduler: str) -> Iterator[dict]:
+    """Rows as they finish, from an existing Dask distributed cluster. A worker that dies
+    mid-job has its job rerun on another (the scheduler's own retry)."""
+    from distributed import Client, as_completed
+
+    if scheduler.endswith(".json") or Path(scheduler).is_file():
+        client = Client(scheduler_file=scheduler)
+    else:
+        client = Client(scheduler)
+    try:
+        futures = [client.submit(fn, *args, pure=False, retries=2) for args in jobs]
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        client.close()
+
+
+def rows_for(study: Study, jobs: list[Job], workers: int = 1, scheduler: str | None = None,
+             out: Path | None = None) -> Iterator[dict]:
+    keep = study.spec.keep
+    if keep.runs and out is not None:
+        fn, args = run_job_folder, [(j, str(out / "runs"), keep.figures) for j in jobs]
+    else:
+        fn, args = run_job, [(j,) for j in jobs]
+    if scheduler:
+        return _dask_map(fn, args, scheduler)
+    if workers <= 1:
+        return (fn(*a) for a in args)
+    return _pool_map(fn, args, workers)
+
+
+# -- the table -------------------------------------------------------------------------------
+def read_journal(out: Path) -> list[dict]:
+    path = out / JOURNAL
+    if not path.exists():
+        return []
+    rows = []
+    for line in path.read_text().splitlines():
+        try:
+            rows.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue  # a line cut short by a kill: that job is simply run again
+    return rows
+
+
+def _clean(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def append_row(out: Path, row: dict) -> None:
+    """One line per finished job, flushed and synced: nothing finished is ever lost."""
+    with open(out / JOURNAL, "a", encoding="utf-8") as fh:
+        fh.write(json.dumps({k: _clean(v) for k, v in row.items()}) + "\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def write_table(out: Path, rows: list[dict], keep: list[str] | None = None,
+                axes: list[str] = ()) -> Path:
+    """results.parquet and results.csv, one row per job (latest row per job key); ``keep``
+    limits the metric columns (job keys, grid axes, status and timings always stay)."""
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    latest: dict[str, dict] = {}
+    for row in rows:
+        latest[row["job"]] = row
+    ordered = sorted(latest.values(), key=lambda r: r["job"])
+    cols: list[str] = []
+    for row in ordered:
+        cols += [k for k in row if k not in cols]
+    if keep:
+        base = ["job", "graph", "condition", "seed", "status", "reason"]
+        grid = [c for c in cols if c not in base and c in axes]
+        cols = [c for c in base + grid + keep + ["wall_s", "setup_s", "step_s", "run_dir"]
+                if c in cols]
+    cols = [c for c in cols if c != "traceback"]
+    data = {c: [_clean(r.get(c)) for r in ordered] for c in cols}
+    table = pa.table({c: pa.array(v, from_pandas=True) if _uniform(v) else
+                      pa.array([None if x is None else str(x) for x in v])
+                      for c, v in data.items()})
+    tmp = out / f".{TABLE}.{os.getpid()}.tmp"
+    pq.write_table(table, tmp)
+    os.replace(tmp, out / TABLE)
+    tmp = out / f".{CSV}.{os.getpid()}.tmp"
+    pacsv.write_csv(table, tmp)
+    os.replace(tmp, out / CSV)
+    return out / TABLE
+
+
+def _uniform(values: list) -> bool:
+    kinds = {type(v) for v in values if v is not None}
+    return kinds <= {int, float} or len(kinds) <= 1
+
+
+def read_table(out: Path) -> list[dict]:
+    import pyarrow.parquet as pq
+
+    return pq.read_table(out / TABLE).to_pylist()
+
+
+# -- the command -----------------------------------------------------------------------------
+def sweep(study_path: str, out: str | None = None, workers: int | None = None,
+          scheduler: str | None = None, resume: bool = False, progress: bool = True,
+          jobs: list[Job] | None = None) -> tuple[Path, list[dict]]:
+    """Run a study; returns the output folder and every row (finished earlier ones included)."""
+    study = load_study(study_path)
+    out_dir = Path(out or Path("runs") / "studies" / study.name)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    jobs = jobs if jobs is not None else study.jobs()
+    earlier = read_journal(out_dir) if resume else []
+    if not resume and (out_dir / JOURNAL).exists():
+        from blocks.errors import UserError
+
+        raise UserError(f"{out_dir} already holds a study's results; pass --resume to go on "
+                        "or choose another --out", "--out")
+    done = {r["job"] for r in earlier if r.get("status") != "error"}
+    todo = [j for j in jobs if j.key not in done]
+    axes = list(study.spec.grid)
+    workers = workers or os.cpu_count() or 1
+    bar = _progress(len(jobs), len(jobs) - len(todo), progress)
+    rows = [r for r in earlier if r["job"] in {j.key for j in jobs}]
+    start = time.perf_counter()
+    interrupted = False
+    try:
+        for row in rows_for(study, todo, workers, scheduler, out_dir):
+            append_row(out_dir, row)
+            rows.append(row)
+            bar.update(1)
+            bar.set_postfix_str(f"{row['status']} {row.get('graph')} {row.get('condition')}",
+                                refresh=False)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        bar.close()
+        if rows:
+            write_table(out_dir, rows, study.spec.metrics or None, axes)
+    wall = time.perf_counter() - start
+    summary = {"study": str(study_path), "jobs": len(jobs), "ran": len(rows) - len(earlier),
+               "skipped": len(jobs) - len(todo), "wall_s": wall, "interrupted": interrupted,
+               "workers": workers if not scheduler else None, "scheduler": scheduler}
+    from blocks.atomic import write_json
+
+    write_json(out_dir / "sweep.json", summary)
+    if study.spec.figures and rows and not interrupted:
+        from .sweep_figures import draw_figures
+
+        draw_figures(out_dir, read_table(out_dir), study.spec.figures)
+    if interrupted:
+        raise KeyboardInterrupt
+    return out_dir, rows
+
+
+class _NoBar:
+    def update(self, n): ...
+    def set_postfix_str(self, s, refresh=True): ...
+    def close(self): ...
+
+
+def _progress(total: int, initial: int, enabled: bool):
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="run", smoothing=0.1, dynamic_ncols=True)
+
+
+def job_list(rows: Iterable[dict]) -> list[str]:
+    return sorted(r["job"] for r in rows)
