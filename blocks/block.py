@@ -252,10 +252,12 @@ def register(cls: type[Block]) -> type[Block]:
                         "identifier such as 'my_blocks.filter'")
     if cls.type_name in REGISTRY and REGISTRY[cls.type_name] is not cls:
         old = REGISTRY[cls.type_name]
-        if (old.__module__, old.__qualname__) != (cls.__module__, cls.__qualname__):
-            raise TypeError(f"block type '{cls.type_name}' registered twice "
-                            f"({old.__module__}.{old.__qualname__} and "
-                            f"{cls.__module__}.{cls.__qualname__})")
+        same = (old.__qualname__ == cls.__qualname__
+                and _class_origin(old)[0] == _class_origin(cls)[0])
+        if not same:  # the same file imported twice (as a module and as a path) is fine
+            raise TypeError(f"block type '{cls.type_name}' registered twice: by "
+                            f"{old.__qualname__} ({_class_origin(old)[0]}) and by "
+                            f"{cls.__qualname__} ({_class_origin(cls)[0]})")
     problems = [] if cls.is_boundary() else _kernel_problems(cls)
     if problems:
         KERNEL_PROBLEMS[cls.type_name] = problems
@@ -278,15 +280,21 @@ def load_plugin(spec: str) -> str:
                 raise GraphError([Problem("--plugin", None, f"'{spec}': no such file")])
             name = path.stem
             if name in PLUGINS:
+                if PLUGINS[name] not in (str(path), str(path.resolve())):
+                    raise GraphError([Problem("--plugin", None,
+                                              f"'{spec}': a plugin named '{name}' is already "
+                                              f"loaded from {PLUGINS[name]}; rename one")])
                 return name
             mod_spec = importlib.util.spec_from_file_location(f"blocks_plugin_{name}", path)
             module = importlib.util.module_from_spec(mod_spec)
             sys.modules[mod_spec.name] = module
             mod_spec.loader.exec_module(module)
-            PLUGINS[name] = str(path)
+            PLUGINS[name] = str(path.resolve())
             return name
         if spec in PLUGINS:
             return spec
+        if importlib.util.find_spec(spec.split(".")[0]) is None and Path(f"{spec}.py").is_file():
+            return load_plugin(f"{spec}.py")   # a module beside the working folder
         importlib.import_module(spec)
         PLUGINS[spec] = "module"
         return spec

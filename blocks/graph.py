@@ -351,8 +351,8 @@ def build(res: Resolved) -> Graph:
     registry()
     for name in g.requires:
         if name not in PLUGINS:
-            out.add((res.file, None), f"graph needs plugin {name}: pass --plugin {name} (or "
-                                      f"add it to ${PLUGIN_ENV})")
+            out.add((res.file, None), f"graph needs plugin {name}: pass --plugin {name} (a "
+                                      f"module or ./{name}.py) or add it to ${PLUGIN_ENV}")
     nodes: dict[str, NodeInst] = {}
     for nid, spec in g.nodes.items():
         inst = _build_node(nid, spec, res, out)

@@ -116,8 +116,14 @@ class _Rename(ast.NodeTransformer):
         if node.keywords or not (is_math or (isinstance(func, ast.Name)
                                              and func.id in ALLOWED_CALLS)):
             name = ast.unparse(func)
-            hint = (f"use math.{func.attr} if it exists" if isinstance(func, ast.Attribute)
-                    else "inline the helper's arithmetic instead")
+            import math
+
+            if isinstance(func, ast.Attribute) and hasattr(math, func.attr):
+                hint = f"use math.{func.attr}"
+            elif isinstance(func, ast.Attribute):
+                hint = "write it with math.*, min, max and arithmetic"
+            else:
+                hint = "inline the helper's arithmetic instead"
             raise self.src.error(node, f"calls '{name}', which kernels cannot (only math.*, "
                                        f"{', '.join(sorted(ALLOWED_CALLS))}, positional "
                                        f"arguments); {hint}")

@@ -130,7 +130,8 @@ def _cmd_list(args) -> int:
                 lanes = f" x{p.lanes}" if p.lanes else ""
                 print(f"    {title:3} {pname}{lanes} [{p.unit}] range {p.range}{extra}")
         for pname, f in cls.Params.model_fields.items():
-            print(f"    param {pname} = {f.default!r}  {f.description or ''}")
+            default = "(required)" if f.is_required() else f"= {f.default!r}"
+            print(f"    param {pname} {default}  {f.description or ''}")
     return 0
 
 
