@@ -9,8 +9,9 @@ every edge leaving a boundary node a transport delay (sensors to interneurons).
 from __future__ import annotations
 
 from .block import registry
-from .loader import Resolved
-from .spec import EdgeSpec, NodeSpec
+from .errors import UserError
+from .loader import Resolved, check_delay
+from .spec import EdgeSpec, NodeSpec, is_finite_number
 
 
 def _boundary_nodes(res: Resolved) -> dict[str, type]:
@@ -20,11 +21,18 @@ def _boundary_nodes(res: Resolved) -> dict[str, type]:
 
 
 def add_delay(res: Resolved, delay: str | float) -> None:
+    """The same transport delay on every edge leaving a boundary node (--sensor-delay); a
+    delay that does not fit the graph is blamed on --sensor-delay."""
+    try:
+        check_delay(delay)
+    except ValueError as exc:
+        raise UserError(str(exc), "--sensor-delay") from None
     boundary = _boundary_nodes(res)
     spec = res.spec
     for i, e in enumerate(spec.edges):
         if e.from_.split(".")[0] in boundary:
             spec.edges[i] = e.model_copy(update={"delay": delay})
+            res.edge_key_where[(i, "delay")] = ("--sensor-delay", None)
 
 
 def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
@@ -36,8 +44,10 @@ def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
     wired = [i for i, e in enumerate(spec.edges) if getattr(e, key) == end]
     if not wired:
         return
-    nid = f"noise_{bid}_{pname}"
-    where = res.node_where.get(bid, (res.file, None))
+    nid, n = f"noise_{bid}_{pname}", 2
+    while nid in spec.nodes:  # the graph's own node of that name stays as it is
+        nid, n = f"noise_{bid}_{pname}_{n}", n + 1
+    where = ("--noise", None)
     spec.nodes[nid] = NodeSpec(type="noise", lanes=port.lanes or 1,
                                params={"sd": share * (port.range[1] - port.range[0])})
     res.node_where[nid] = where
@@ -52,6 +62,8 @@ def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
 
 def add_noise(res: Resolved, share: float) -> None:
     """Noise of ``share`` x range on every wired sensor and every command."""
+    if not (is_finite_number(share) and 0.0 <= share <= 1.0):
+        raise UserError(f"a share of each port's range from 0 to 1, got {share!r}", "--noise")
     if share <= 0:
         return
     for bid, cls in _boundary_nodes(res).items():

@@ -384,24 +384,24 @@ def build(res: Resolved) -> Graph:
         if not _units_match(sport.unit, dport.unit):
             out.add(where, f"{text}: unit mismatch, '{edge.from_}' is in {sport.unit} but "
                            f"'{edge.to}' expects {dport.unit}")
+        dwhere = where_edge_key(res, i, "delay")
+        dtext = "" if dwhere[0] == "--sensor-delay" else f"{text}: "  # one line for the flag
         try:
             delay = check_delay(edge.delay)
         except ValueError as exc:
-            out.add(where_edge_key(res, i, "delay"), f"{text}: delay: {exc}")
+            out.add(dwhere, f"{dtext}delay: {exc}")
             continue
         steps = delay / dt
         if steps > MAX_DELAY_STEPS:
-            out.add(where_edge_key(res, i, "delay"),
-                    f"{text}: delay of {steps:.0f} control steps; the limit is "
-                    f"{MAX_DELAY_STEPS} (dt = {dt * 1e3:g} ms)")
+            out.add(dwhere, f"{dtext}delay of {steps:.0f} control steps; the limit is "
+                            f"{MAX_DELAY_STEPS} (dt = {dt * 1e3:g} ms)")
             continue
         if not is_finite_number(edge.init):
             out.add(where_edge_key(res, i, "init"), f"{text}: init must be a finite number, "
                                                     f"got {show(edge.init)}")
         if abs(steps - round(steps)) > DELAY_TOLERANCE:
-            out.add(where_edge_key(res, i, "delay"),
-                    f"{text}: delay {delay * 1e3:g} ms is not a whole number of "
-                           f"control steps (dt = {dt * 1e3:g} ms)")
+            out.add(dwhere, f"{dtext}delay {delay * 1e3:g} ms is not a whole number of "
+                            f"control steps (dt = {dt * 1e3:g} ms)")
             continue
         lane_src = _lane_map(edge, snode, sport, dnode, dport, g.maps,
                              where_edge_key(res, i, "map") if edge.map else where, out)

@@ -25,6 +25,32 @@ THESIS_PERIOD_CPG = ("0.699±0.099", "0.713±0.015", "0.713±0.013", "0.698±0.1
 THESIS_OMEGA = (3.04 * math.pi, 3.04 * math.pi, 2.86 * math.pi, 2.86 * math.pi)  # Table 7.4
 
 
+def _require(traces: dict[str, np.ndarray], roles: tuple[str, ...], what: str) -> np.ndarray:
+    """The time axis, after checking that the run has every role's signal, one column per
+    leg and one row per sample (an AnalysisError, one line, otherwise)."""
+    t = np.asarray(traces.get("t", ()))
+    if t.ndim != 1 or len(t) < 2:
+        raise AnalysisError(f"{what} needs a run with at least 2 samples, this one has "
+                            f"{len(t) if t.ndim == 1 else 0}")
+    for role in roles:
+        a = traces.get(f"role.{role}")
+        if a is None:
+            raise AnalysisError(f"not a passive hybrid run: no signal for role '{role}' "
+                                f"(declare it in the graph's roles:, see "
+                                "graphs/hybrid/base.yaml)")
+        if np.ndim(a) != 2 or a.shape != (len(t), len(LEGS)):
+            raise AnalysisError(f"role '{role}': expected {len(t)} samples x {len(LEGS)} legs, "
+                                f"got shape {np.shape(a)}")
+    return t
+
+
+def _check_numbers(**values) -> None:
+    for name, (value, lo, hi) in values.items():
+        if not (isinstance(value, int | float) and math.isfinite(value) and lo <= value <= hi):
+            raise AnalysisError(f"{name} must be a finite number from {lo:g} to {hi:g}, got "
+                                f"{value!r}")
+
+
 def _window(t: np.ndarray, start: float) -> np.ndarray:
     w = t >= start
     if w.sum() < 100:
@@ -97,11 +123,10 @@ def learn(traces: dict[str, np.ndarray], start: float = 10.0, bins: int = 64,
     load feedback slows the oscillator in stance without locking it (sigma N < omega on
     average): a sigma fixed across conditions locked the slow delayed gait and let the fast
     noisy one slip."""
-    t = traces["t"]
-    for name in ("role.cpg_phase", "role.contact", *(f"role.{m}" for m in MOTONEURONS)):
-        if name not in traces:
-            raise AnalysisError(f"the run has no signal for role '{name[5:]}'; declare it in "
-                                "the graph's roles: (see graphs/hybrid/base.yaml)")
+    _check_numbers(start=(start, 0.0, math.inf), bins=(bins, 2, 100_000),
+                   smooth=(smooth, 1, bins), margin=(margin, 1e-9, 10.0),
+                   load_ratio=(load_ratio, 1e-9, 10.0))
+    t = _require(traces, ("cpg_phase", "contact", *MOTONEURONS), "learn-predictor")
     dt = float(t[1] - t[0])
     w = _window(t, start)
     phase = traces["role.cpg_phase"][w]
@@ -140,11 +165,18 @@ def correlation(table: np.ndarray, phase: np.ndarray, reflex: np.ndarray) -> flo
 
 def passive_report(traces: dict[str, np.ndarray], start: float = 10.0) -> str:
     """Tables 7.5 and 7.6 from a passive run that also recorded the predictor's outputs."""
-    t = traces["t"]
+    _check_numbers(start=(start, 0.0, math.inf))
+    contact = () if "contact" in traces else ("contact",)
+    t = _require(traces, ("cpg_phase", *contact, *MOTONEURONS,
+                          *(f"predicted_{m}" for m in MOTONEURONS)), "cpg-report")
     dt = float(t[1] - t[0])
     w = _window(t, start)
     rc = step_periods(ground_contact(traces, dt)[w], dt)
     cpg = cpg_periods(traces["role.cpg_phase"][w], dt)
+    for leg, r, c in zip(LEGS, rc, cpg, strict=True):
+        if len(r) < 2 or len(c) < 2:
+            raise AnalysisError(f"leg {leg}: fewer than two step or CPG cycles after "
+                                f"{start:g} s")
     lines = ["| period (s) | " + " | ".join(LEGS) + " |", "|---|---|---|---|---|"]
     lines.append("| reflex step cycle (ours) | " + " | ".join(
         f"{p.mean():.3f}±{p.std():.3f}" for p in rc) + " |")

@@ -13,19 +13,79 @@ def _gl_backend() -> None:
     os.environ.setdefault("MUJOCO_GL", "egl")
 
 
+VIDEO_SUFFIXES = (".mp4", ".mkv", ".mov", ".avi", ".webm", ".gif")
+
+
 def _model_for_run(run_dir: Path):
     import yaml
+    from pydantic import ValidationError
+
+    from blocks.errors import UserError
+    from blocks.yamlsafe import decode_text, read_capped
 
     from .plant import OncillaPlant, PlantParams, build_model
 
-    resolved = yaml.safe_load((run_dir / "graph.resolved.yaml").read_text())
-    node = next(n for n in resolved["nodes"].values() if n["type"] == OncillaPlant.type_name)
-    params = dict(node.get("params", {}))
-    constants = resolved.get("constants", {})
-    for k, v in params.items():
-        if isinstance(v, str) and v.startswith("$"):
-            params[k] = constants[v[1:]]
-    return build_model(PlantParams(**params))
+    path = run_dir / "graph.resolved.yaml"
+    try:  # written by `blocks run` (safe_dump may use aliases, so not the graph loader)
+        resolved = yaml.safe_load(decode_text(read_capped(path, 10_000_000,
+                                                          "graph.resolved.yaml"),
+                                              str(path), "graph.resolved.yaml"))
+        nodes = resolved["nodes"].values()
+        node = next(n for n in nodes if n.get("type") == OncillaPlant.type_name)
+        params = dict(node.get("params", {}))
+        constants = resolved.get("constants", {})
+        for k, v in params.items():
+            if isinstance(v, str) and v.startswith("$"):
+                params[k] = constants[v[1:]]
+        return build_model(PlantParams(**params))
+    except StopIteration:
+        raise UserError(f"no {OncillaPlant.type_name} node: only runs of the Oncilla plant "
+                        "can be replayed", str(path)) from None
+    except (yaml.YAMLError, KeyError, TypeError, AttributeError, ValueError,
+            ValidationError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise UserError(f"not a resolved graph of a run ({first})", str(path)) from None
+
+
+def _check_render_args(run_dir: Path, output: Path, fps) -> None:
+    from blocks.errors import UserError
+
+    if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= 240:
+        raise UserError(f"must be an integer from 1 to 240, got {fps!r}", "--fps")
+    if output.suffix.lower() not in VIDEO_SUFFIXES:
+        raise UserError(f"{str(output)!r}: the video must end in {', '.join(VIDEO_SUFFIXES)}",
+                        "-o")
+    if output.is_dir():
+        raise UserError(f"{str(output)!r} is a folder; give the video's file name", "-o")
+    if not output.absolute().parent.is_dir():
+        raise UserError(f"{str(output.parent)!r} is not a folder", "-o")
+    if not run_dir.is_dir():
+        raise UserError("no such run folder", str(run_dir))
+    for name in ("traces.npz", "graph.resolved.yaml", "run.json"):
+        if not (run_dir / name).is_file():
+            raise UserError(f"no {name}: not a complete run folder", str(run_dir))
+
+
+def _pose_log(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    from blocks.errors import UserError
+
+    path = run_dir / "traces.npz"
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            key = next((k for k in data.files if k.endswith("replay_qpos")), None)
+            if key is None:
+                raise UserError("no pose log (replay_qpos): the run's plant did not log "
+                                "poses (replay_hz 0?) or this is not an Oncilla run", str(path))
+            qpos = np.asarray(data[key], dtype=float)
+            t = np.asarray(data[key.replace("replay_qpos", "replay_t")], dtype=float)
+    except UserError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a damaged file, whatever numpy or zlib say
+        raise UserError(f"cannot read the pose log: {exc}", str(path)) from None
+    if qpos.ndim != 2 or len(qpos) < 1 or t.shape != (len(qpos),) \
+            or not np.isfinite(qpos).all():
+        raise UserError("the pose log (replay_qpos, replay_t) is damaged", str(path))
+    return qpos, t
 
 
 def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
@@ -35,13 +95,15 @@ def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
     import imageio.v2 as imageio
     import mujoco
 
+    from blocks.errors import UserError
+
     run_dir = Path(run_dir)
-    with np.load(run_dir / "traces.npz") as data:
-        key = next((k for k in data.files if k.endswith("replay_qpos")), None)
-        if key is None:
-            raise FileNotFoundError(f"{run_dir}: no pose log (replay_qpos) in traces.npz")
-        qpos, t = data[key], data[key.replace("replay_qpos", "replay_t")]
+    _check_render_args(run_dir, Path(output), fps)
+    qpos, t = _pose_log(run_dir)
     model = _model_for_run(run_dir)
+    if qpos.shape[1] != model.nq:
+        raise UserError(f"the pose log has {qpos.shape[1]} coordinates, the run's model "
+                        f"{model.nq}", str(run_dir / "traces.npz"))
     data_ = mujoco.MjData(model)
     try:
         renderer = mujoco.Renderer(model, height, width)
@@ -54,7 +116,10 @@ def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
     step = max(1, int(round((t[1] - t[0] if len(t) > 1 else 1 / fps) ** -1 / fps)))
     output = Path(output)
     tmp = output.with_name(f".{output.stem}.tmp{output.suffix}")
-    status = json.loads((run_dir / "run.json").read_text()).get("status", "")
+    try:  # only for the closing note
+        status = str(json.loads((run_dir / "run.json").read_text()).get("status", ""))
+    except (OSError, ValueError, AttributeError):
+        status = ""
     with imageio.get_writer(tmp, fps=fps, macro_block_size=16) as writer:
         for i in range(0, len(qpos), step):
             data_.qpos[:] = qpos[i]
