@@ -87,7 +87,8 @@ class Optimize(_Strict):
 
     graph: str = Field(description="the graph (a name of graphs) to optimise")
     condition: str | None = Field(None, description="default: the first condition")
-    params: list[OptParam] = Field(min_length=1)
+    params: list[OptParam] = Field(min_length=2, description="at least two (pycma's CMA-ES "
+                                                             "does not run in one dimension)")
     objective: str = Field(description="an expression of metrics to minimise, e.g. "
                                        "'T_st_sd_mean + 1.0 * fell'")
     seeds: list[int] = Field(default_factory=lambda: [0])

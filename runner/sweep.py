@@ -156,15 +156,30 @@ def run_job_folder(job: Job, out: str, figures: bool) -> dict[str, Any]:
 
 
 # -- backends --------------------------------------------------------------------------------
-def _pool_map(fn, jobs: list, workers: int) -> Iterator[dict]:
-    """Rows as they finish, from a local pool of ``workers`` processes (spawned: no state
-    shared with the parent but the job)."""
-    import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+class Serial:
+    """Jobs in this process, one after the other (``--workers 1``)."""
 
-    ctx = mp.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        pending = {pool.submit(fn, *args) for args in jobs}
+    def map(self, fn, args: list) -> Iterator[dict]:
+        return (fn(*a) for a in args)
+
+    def close(self) -> None: ...
+
+
+class LocalPool:
+    """A local pool of spawned worker processes, kept for the whole study (a worker keeps
+    its compiled simulators from job to job); rows come back as they finish."""
+
+    def __init__(self, workers: int):
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.pool = ProcessPoolExecutor(max_workers=workers,
+                                        mp_context=mp.get_context("spawn"))
+
+    def map(self, fn, args: list) -> Iterator[dict]:
+        from concurrent.futures import FIRST_COMPLETED, wait
+
+        pending = {self.pool.submit(fn, *a) for a in args}
         try:
             while pending:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
@@ -173,39 +188,52 @@ def _pool_map(fn, jobs: list, workers: int) -> Iterator[dict]:
         except BaseException:
             for fut in pending:
                 fut.cancel()
-            pool.shutdown(wait=False, cancel_futures=True)
             raise
 
-
-def _dask_map(fn, jobs: list, scheduler: str) -> Iterator[dict]:
-    """Rows as they finish, from an existing Dask distributed cluster. A worker that dies
-    mid-job has its job rerun on another (the scheduler's own retry)."""
-    from distributed import Client, as_completed
-
-    if scheduler.endswith(".json") or Path(scheduler).is_file():
-        client = Client(scheduler_file=scheduler)
-    else:
-        client = Client(scheduler)
-    try:
-        futures = [client.submit(fn, *args, pure=False, retries=2) for args in jobs]
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        client.close()
+    def close(self) -> None:
+        self.pool.shutdown(wait=False, cancel_futures=True)
 
 
-def rows_for(study: Study, jobs: list[Job], workers: int = 1, scheduler: str | None = None,
-             out: Path | None = None) -> Iterator[dict]:
+class DaskCluster:
+    """An existing Dask distributed cluster (``tcp://HOST:PORT`` or a scheduler file). A
+    worker that dies mid-job has its job rerun on another (the scheduler's own retry)."""
+
+    def __init__(self, scheduler: str):
+        from distributed import Client
+
+        if scheduler.endswith(".json") or Path(scheduler).is_file():
+            self.client = Client(scheduler_file=scheduler)
+        else:
+            self.client = Client(scheduler)
+
+    def map(self, fn, args: list) -> Iterator[dict]:
+        from distributed import as_completed
+
+        futures = [self.client.submit(fn, *a, pure=False, retries=3) for a in args]
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        except BaseException:
+            self.client.cancel(futures)
+            raise
+
+    def close(self) -> None:
+        self.client.close()
+
+
+def backend(workers: int | None = None, scheduler: str | None = None):
+    if scheduler:
+        return DaskCluster(scheduler)
+    workers = workers or os.cpu_count() or 1
+    return Serial() if workers <= 1 else LocalPool(workers)
+
+
+def job_calls(study: Study, jobs: list[Job], out: Path | None = None) -> tuple[Any, list]:
+    """The worker function and its argument tuples: run folders only where the study asks."""
     keep = study.spec.keep
     if keep.runs and out is not None:
-        fn, args = run_job_folder, [(j, str(out / "runs"), keep.figures) for j in jobs]
-    else:
-        fn, args = run_job, [(j,) for j in jobs]
-    if scheduler:
-        return _dask_map(fn, args, scheduler)
-    if workers <= 1:
-        return (fn(*a) for a in args)
-    return _pool_map(fn, args, workers)
+        return run_job_folder, [(j, str(out / "runs"), keep.figures) for j in jobs]
+    return run_job, [(j,) for j in jobs]
 
 
 # -- the table -------------------------------------------------------------------------------
@@ -239,7 +267,7 @@ def append_row(out: Path, row: dict) -> None:
 
 
 def write_table(out: Path, rows: list[dict], keep: list[str] | None = None,
-                axes: list[str] = ()) -> Path:
+                axes: list[str] = (), name: str = "results") -> Path:
     """results.parquet and results.csv, one row per job (latest row per job key); ``keep``
     limits the metric columns (job keys, grid axes, status and timings always stay)."""
     import pyarrow as pa
@@ -263,13 +291,11 @@ def write_table(out: Path, rows: list[dict], keep: list[str] | None = None,
     table = pa.table({c: pa.array(v, from_pandas=True) if _uniform(v) else
                       pa.array([None if x is None else str(x) for x in v])
                       for c, v in data.items()})
-    tmp = out / f".{TABLE}.{os.getpid()}.tmp"
-    pq.write_table(table, tmp)
-    os.replace(tmp, out / TABLE)
-    tmp = out / f".{CSV}.{os.getpid()}.tmp"
-    pacsv.write_csv(table, tmp)
-    os.replace(tmp, out / CSV)
-    return out / TABLE
+    for suffix, write in ((".parquet", pq.write_table), (".csv", pacsv.write_csv)):
+        tmp = out / f".{name}{suffix}.{os.getpid()}.tmp"
+        write(table, tmp)
+        os.replace(tmp, out / f"{name}{suffix}")
+    return out / f"{name}.parquet"
 
 
 def _uniform(values: list) -> bool:
@@ -301,13 +327,14 @@ def sweep(study_path: str, out: str | None = None, workers: int | None = None,
     done = {r["job"] for r in earlier if r.get("status") != "error"}
     todo = [j for j in jobs if j.key not in done]
     axes = list(study.spec.grid)
-    workers = workers or os.cpu_count() or 1
     bar = _progress(len(jobs), len(jobs) - len(todo), progress)
     rows = [r for r in earlier if r["job"] in {j.key for j in jobs}]
     start = time.perf_counter()
     interrupted = False
+    runner = backend(workers, scheduler)
     try:
-        for row in rows_for(study, todo, workers, scheduler, out_dir):
+        fn, args = job_calls(study, todo, out_dir)
+        for row in runner.map(fn, args):
             append_row(out_dir, row)
             rows.append(row)
             bar.update(1)
@@ -316,13 +343,15 @@ def sweep(study_path: str, out: str | None = None, workers: int | None = None,
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        runner.close()
         bar.close()
         if rows:
             write_table(out_dir, rows, study.spec.metrics or None, axes)
     wall = time.perf_counter() - start
     summary = {"study": str(study_path), "jobs": len(jobs), "ran": len(rows) - len(earlier),
                "skipped": len(jobs) - len(todo), "wall_s": wall, "interrupted": interrupted,
-               "workers": workers if not scheduler else None, "scheduler": scheduler}
+               "workers": None if scheduler else (workers or os.cpu_count()),
+               "scheduler": scheduler}
     from blocks.atomic import write_json
 
     write_json(out_dir / "sweep.json", summary)

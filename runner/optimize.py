@@ -1,0 +1,240 @@
+"""`blocks optimize STUDY.yaml`: CMA-ES (pycma) over the study's ``optimize:`` parameters.
+
+Each candidate is run on every seed of ``optimize.seeds`` through the same backends as a
+sweep (a local pool or a Dask cluster), its metrics are averaged over the seeds and the
+objective (an arithmetic expression of metric names; ``fell`` is the fall rate) is
+minimised. The search runs in the unit cube of the parameters' bounds. After each
+generation a checkpoint is written (``--resume`` goes on from it); at the end the best
+parameters become a graph file that extends the optimised graph, with the score in a
+comment, beside the history table (Parquet and CSV) and a convergence plot.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+import pickle
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from blocks.atomic import write_bytes, write_text
+from blocks.errors import UserError
+
+from .study import Job, Study, _yaml_value, load_study
+from .sweep import append_row, backend, job_calls, write_table
+
+_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_FUNCS = {"min": min, "max": max, "abs": abs}
+
+
+class Objective:
+    """A safe arithmetic expression of metric names: numbers, + - * / **, min, max, abs."""
+
+    def __init__(self, text: str):
+        self.text = text
+        try:
+            self.tree = ast.parse(text, mode="eval").body
+        except SyntaxError as exc:
+            raise UserError(f"optimize.objective: not an expression ({exc.msg})") from None
+        self.names = set()
+        self._check(self.tree)
+
+    def _check(self, node) -> None:
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+            self._check(node.left)
+            self._check(node.right)
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+            self._check(node.operand)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
+                and node.func.id in _FUNCS and not node.keywords:
+            for a in node.args:
+                self._check(a)
+        elif isinstance(node, ast.Constant) and isinstance(node.value, int | float):
+            pass
+        elif isinstance(node, ast.Name):
+            self.names.add(node.id)
+        else:
+            raise UserError(f"optimize.objective: '{ast.unparse(node)}' is not allowed (numbers,"
+                            " metric names, + - * / **, min, max, abs)")
+
+    def __call__(self, metrics: dict[str, float]) -> float:
+        def ev(node):
+            if isinstance(node, ast.BinOp):
+                return _BINARY[type(node.op)](ev(node.left), ev(node.right))
+            if isinstance(node, ast.UnaryOp):
+                return -ev(node.operand) if isinstance(node.op, ast.USub) else ev(node.operand)
+            if isinstance(node, ast.Call):
+                return _FUNCS[node.func.id](*(ev(a) for a in node.args))
+            if isinstance(node, ast.Constant):
+                return float(node.value)
+            value = metrics.get(node.id)
+            return float("nan") if value is None else float(value)
+
+        try:
+            value = ev(self.tree)
+        except (ZeroDivisionError, OverflowError, TypeError):
+            return float("inf")
+        return value if math.isfinite(value) else float("inf")
+
+
+def _seed_means(rows: list[dict], names: set[str]) -> dict[str, float]:
+    """Each metric the objective names, averaged over the candidate's seeds (a run that
+    errored counts as a fall; a metric missing from a fallen run is left out of its mean)."""
+    out = {}
+    for name in names | {"fell"}:
+        vals = []
+        for r in rows:
+            v = 1.0 if (name == "fell" and r.get("status") in ("fell", "error")) else r.get(name)
+            if isinstance(v, int | float) and math.isfinite(v):
+                vals.append(float(v))
+        out[name] = float(np.mean(vals)) if vals else float("nan")
+    return out
+
+
+def _template(study: Study) -> Job:
+    """The optimised graph's first job in the optimised condition: what candidates vary."""
+    opt = study.spec.optimize
+    cname = opt.condition or next(iter(study.spec.conditions))
+    return next(j for j in study.jobs() if j.graph_name == opt.graph and j.condition == cname)
+
+
+def _candidate_jobs(study: Study, template: Job, values: dict[str, float]) -> list[Job]:
+    opt = study.spec.optimize
+    base = [s for s in template.sets if s.split("=", 1)[0] not in values]
+    sets = tuple(base + [f"{k}={_yaml_value(float(v))}" for k, v in values.items()])
+    point = tuple((k, float(v)) for k, v in values.items())
+    return [replace(template, seed=seed, sets=sets, point=point) for seed in opt.seeds]
+
+
+def best_graph_text(study: Study, values: dict[str, float], score: float, out: Path) -> str:
+    """A graph file extending the optimised graph with the best values (its score noted)."""
+    from blocks.loader import _find_edge, resolve
+
+    opt = study.spec.optimize
+    gpath = study.graphs[opt.graph]
+    res = resolve(gpath)
+    data: dict[str, Any] = {}
+    for key, value in values.items():
+        head, _, tail = key.partition(".")
+        value = round(float(value), 6)
+        if not tail:
+            data.setdefault("constants", {})[head] = value
+        elif head in res.spec.nodes:
+            data.setdefault("nodes", {}).setdefault(head, {"params": {}})["params"][tail] = value
+        else:
+            edge = res.spec.edges[_find_edge(res.spec.edges, head)]
+            data.setdefault("edges", []).append({"from": edge.from_, "to": edge.to,
+                                                 "name": head, tail: value})
+    import os
+
+    rel = os.path.relpath(gpath, out.resolve())
+    head = (f"# CMA-ES best of `blocks optimize {study.file}`: score {score:.6g}\n"
+            f"# objective (minimised): {opt.objective}; seeds {opt.seeds}\n")
+    return head + yaml.safe_dump({"extends": rel, "description":
+                                  f"{opt.graph} optimised by CMA-ES (score {score:.6g})",
+                                  **data}, sort_keys=False)
+
+
+def optimize(study_path: str, out: str | None = None, workers: int | None = None,
+             scheduler: str | None = None, resume: bool = False,
+             progress: bool = True) -> dict:
+    import cma
+
+    study = load_study(study_path)
+    opt = study.spec.optimize
+    if opt is None:
+        raise UserError(f"{study_path}: the study has no 'optimize:' section")
+    objective = Objective(opt.objective)
+    out_dir = Path(out or Path("runs") / "studies" / f"{study.name}-opt")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    keys = [p.key for p in opt.params]
+    lo = np.array([p.lo for p in opt.params])
+    hi = np.array([p.hi for p in opt.params])
+    checkpoint = out_dir / "checkpoint.pkl"
+    if resume and checkpoint.exists():
+        state = pickle.loads(checkpoint.read_bytes())
+        es, history, generation = state["es"], state["history"], state["generation"]
+    else:
+        if (out_dir / "history.csv").exists() and not resume:
+            raise UserError(f"{out_dir} already holds an optimisation; pass --resume or "
+                            "choose another --out", "--out")
+        x0 = [((p.x0 if p.x0 is not None else (p.lo + p.hi) / 2) - p.lo) / (p.hi - p.lo)
+              for p in opt.params]
+        es = cma.CMAEvolutionStrategy(x0, opt.sigma0, {"bounds": [0.0, 1.0],
+                                                       "popsize": opt.popsize,
+                                                       "seed": opt.rng_seed, "verbose": -9})
+        history, generation = [], 0
+    template = _template(study)
+    runner = backend(workers, scheduler)
+    start = time.perf_counter()
+    try:
+        while generation < opt.generations and not es.stop():
+            unit = es.ask()
+            cands = [dict(zip(keys, lo + np.clip(u, 0, 1) * (hi - lo), strict=True))
+                     for u in unit]
+            jobs = [job for c in cands for job in _candidate_jobs(study, template, c)]
+            fn, args = job_calls(study, jobs)
+            rows_by_key: dict[str, dict] = {}
+            for row in runner.map(fn, args):
+                append_row(out_dir, row)
+                rows_by_key[row["job"]] = row
+            scores = []
+            for i, c in enumerate(cands):
+                rows = [rows_by_key[j.key] for j in _candidate_jobs(study, template, c)]
+                means = _seed_means(rows, objective.names)
+                score = objective(means)
+                scores.append(score)
+                history.append({"generation": generation, "candidate": i, **c,
+                                "score": score, **{f"mean.{k}": v for k, v in means.items()},
+                                "job": f"g{generation}c{i}"})
+            es.tell(unit, [s if math.isfinite(s) else 1e30 for s in scores])
+            generation += 1
+            best = min(history, key=lambda r: r["score"])
+            if progress:
+                print(f"generation {generation}/{opt.generations}: best {best['score']:.6g} "
+                      f"(this generation {min(scores):.6g}), {time.perf_counter() - start:.0f}"
+                      " s", flush=True)
+            write_bytes(checkpoint, pickle.dumps({"es": es, "history": history,
+                                                  "generation": generation}))
+    finally:
+        runner.close()
+    best = min(history, key=lambda r: r["score"])
+    values = {k: float(best[k]) for k in keys}
+    graph_file = out_dir / "best.yaml"
+    write_text(graph_file, best_graph_text(study, values, best["score"], out_dir))
+    write_table(out_dir, history, name="history")
+    _convergence_plot(history, out_dir / "convergence.png", opt.objective)
+    return {"score": best["score"], "params": values, "graph_file": str(graph_file),
+            "generations": generation, "wall_s": time.perf_counter() - start}
+
+
+def _convergence_plot(history: list[dict], path: Path, objective: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    gens = sorted({r["generation"] for r in history})
+    per = [[r["score"] for r in history if r["generation"] == g] for g in gens]
+    finite = [[s for s in p if math.isfinite(s)] or [float("nan")] for p in per]
+    best = np.minimum.accumulate([min(p) for p in finite])
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for g, p in zip(gens, finite, strict=True):
+        ax.plot([g + 1] * len(p), p, ".", color="#9ecae1")
+    ax.plot([g + 1 for g in gens], [np.median(p) for p in finite], "-", color="#3182bd",
+            label="generation median")
+    ax.plot([g + 1 for g in gens], best, "-", color="#e6550d", label="best so far")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("objective")
+    ax.set_title(objective, fontsize=8)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
