@@ -101,13 +101,20 @@ class _Collector:
 
 
 def _constant(value: Any, constants: dict, where: Where, what: str, out: _Collector) -> Any:
-    if isinstance(value, str) and value.startswith("$"):
+    """'$name' -> the constant's value; a constant may name another ('share_swing: $share')."""
+    seen: list[str] = []
+    while isinstance(value, str) and value.startswith("$"):
         name = value[1:]
         if name not in constants:
             out.add(where, f"{what}: unknown constant {show(name)}{suggest(name, constants)}")
             return None
+        if name in seen:
+            out.add(where, f"{what}: constants refer to each other in a cycle: "
+                           + " -> ".join(f"${n}" for n in [*seen, name]))
+            return None
+        seen.append(name)
         out.used_constants.add(name)
-        return constants[name]
+        value = constants[name]
     return value
 
 

@@ -13,6 +13,9 @@ conditions:                  # named disturbances; each run uses one
 grid:                        # the cartesian product of the axes
   share: [0.2, 0.4, 0.6]     # an axis not used in a template is a --set key
   mn: [stance, swing]        # an axis used in a template ...
+  situation:                 # a mapping is an axis of named cases, each a list of --set
+    even: [share_swing=0.6]
+    low_swing: [share_swing=0.3]
 sets: ["blend_{mn}.start=6"] # ... fills it: --set templates, one per job
 metrics: [speed_mps, reward, T_st_sd_mean]   # kept columns (default: every scalar)
 keep: {runs: false, figures: false}
@@ -105,7 +108,9 @@ class StudySpec(_Strict):
     window: tuple[float, float] | None = Field(None, description="analysis window [a, b] s")
     seeds: list[int] = Field(default_factory=lambda: [0])
     conditions: dict[str, Condition] = Field(default_factory=lambda: {"clean": Condition()})
-    grid: dict[str, list[Scalar]] = Field(default_factory=dict)
+    grid: dict[str, list[Scalar] | dict[str, list[str]]] = Field(
+        default_factory=dict, description="axes: values (a --set key, or a template field) "
+                                          "or named cases (name -> list of --set)")
     sets: list[str] = Field(default_factory=list, description="--set templates of grid axes")
     metrics: list[str] = Field(default_factory=list, description="kept columns (default all)")
     keep: Keep = Field(default_factory=Keep)
@@ -125,6 +130,8 @@ class StudySpec(_Strict):
         for axis, values in v.items():
             if not values:
                 raise ValueError(f"axis '{axis}' has no values")
+            if isinstance(values, dict):
+                continue
             for x in values:
                 if isinstance(x, float) and not math.isfinite(x):
                     raise ValueError(f"axis '{axis}': {x} is not a finite number")
@@ -176,7 +183,7 @@ class Study:
         for gname, gpath in self.graphs.items():
             for cname, cond in self.spec.conditions.items():
                 cond_sets = _applicable(cond.sets, self._nodes_of(gname))
-                for values in itertools.product(*(self.spec.grid[a] for a in axes)):
+                for values in itertools.product(*(list(self.spec.grid[a]) for a in axes)):
                     point = tuple(zip(axes, values, strict=True))
                     for seed in self.spec.seeds:
                         out.append(Job(gname, str(gpath), cname, seed, point,
@@ -194,8 +201,14 @@ class Study:
     def point_sets(self, point: tuple) -> list[str]:
         values = dict(point)
         templated = self.template_axes()
-        direct = [f"{axis}={_yaml_value(v)}" for axis, v in point if axis not in templated]
-        return direct + [t.format(**values) for t in self.spec.sets]
+        out = []
+        for axis, v in point:
+            cases = self.spec.grid.get(axis)
+            if isinstance(cases, dict):
+                out += _rel_sets(self, cases[v])
+            elif axis not in templated:
+                out.append(f"{axis}={_yaml_value(v)}")
+        return out + [t.format(**values) for t in self.spec.sets]
 
     _node_cache: dict = field(default_factory=dict)
 
@@ -328,8 +341,9 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
     if problems:
         raise GraphError(problems)
     # every distinct axis value, with the other axes at their first value, on every graph
-    first = {a: v[0] for a, v in spec.grid.items()}
-    probes = [dict(first)] + [{**first, a: v} for a, vals in spec.grid.items() for v in vals[1:]]
+    first = {a: next(iter(v)) for a, v in spec.grid.items()}
+    probes = [dict(first)] + [{**first, a: v} for a, vals in spec.grid.items()
+                              for v in list(vals)[1:]]
     if opt is not None:
         probes.append({})
     for gname in study.graphs:
@@ -365,4 +379,6 @@ def _axis_line(raw: LineDict, probe: dict, first: dict) -> int | None:
             values = raw.get("grid", {}).get(axis)
             if isinstance(values, list) and value in values:
                 return _line_of(raw, ("grid", axis, values.index(value)))
+            if isinstance(values, dict) and value in values:
+                return _line_of(raw, ("grid", axis, value))
     return _line_of(raw, ("grid",)) or raw.line

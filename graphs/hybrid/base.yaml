@@ -2,12 +2,17 @@
 # reflex.yaml plus a load-entrained phase oscillator per leg (eqs 5.15-5.16), a predictor of
 # the four motoneurons from the CPG phase (eq. 5.17, learned by `blocks learn-predictor`)
 # and a blend per motoneuron (eq. 5.14). Every CPG share is 0 here: the passive mode.
-# Models 1-11 (Table 7.7) switch shares on; `--set share=0.4` sets all ON shares at once.
+# Models 1-11 (Table 7.7) switch shares on; `--set share=0.4` sets all ON shares at once,
+# `--set share_swing=0.3` one motoneuron's.
 extends: ../reflex.yaml
 description: hybrid CPG-reflex controller (section 5.2), passive base
 constants:
   cpg_start: 6.0       # the CPGs drive once the walk is regular (section 7.2)
   share: 0.6           # CPG share of every ON motoneuron
+  share_stance: $share     # ... unless set apart per motoneuron (the special situation of
+  share_swing: $share      # section 7.2.3 is 60/30/40/80 %)
+  share_touchdown: $share
+  share_liftoff: $share
   legs: {FL: FL, FR: FR, HL: HL, HR: HR}   # each lane reads its own leg's map
 nodes:
   # omega and sigma come from the predictor file: omega = 1.1 x 2 pi / T_step (the thesis's

@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 1 (touchdown, liftoff)
 nodes:
-  blend_touchdown: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_touchdown: {params: {share: $share_touchdown}}
+  blend_liftoff: {params: {share: $share_liftoff}}

@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 2 (swing, liftoff)
 nodes:
-  blend_swing: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_liftoff: {params: {share: $share_liftoff}}

@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 3 (swing, touchdown)
 nodes:
-  blend_swing: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_touchdown: {params: {share: $share_touchdown}}

@@ -2,6 +2,6 @@
 extends: base.yaml
 description: hybrid model 4 (swing, touchdown, liftoff)
 nodes:
-  blend_swing: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_touchdown: {params: {share: $share_touchdown}}
+  blend_liftoff: {params: {share: $share_liftoff}}

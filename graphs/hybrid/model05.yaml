@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 5 (stance, liftoff)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_liftoff: {params: {share: $share_liftoff}}

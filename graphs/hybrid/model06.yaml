@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 6 (stance, touchdown)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_touchdown: {params: {share: $share_touchdown}}

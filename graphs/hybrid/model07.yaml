@@ -2,6 +2,6 @@
 extends: base.yaml
 description: hybrid model 7 (stance, touchdown, liftoff)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_touchdown: {params: {share: $share_touchdown}}
+  blend_liftoff: {params: {share: $share_liftoff}}

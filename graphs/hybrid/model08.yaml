@@ -2,5 +2,5 @@
 extends: base.yaml
 description: hybrid model 8 (stance, swing)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_swing: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_swing: {params: {share: $share_swing}}

@@ -2,6 +2,6 @@
 extends: base.yaml
 description: hybrid model 9 (stance, swing, liftoff)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_swing: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_liftoff: {params: {share: $share_liftoff}}

@@ -2,6 +2,6 @@
 extends: base.yaml
 description: hybrid model 10 (stance, swing, touchdown)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_swing: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_touchdown: {params: {share: $share_touchdown}}

@@ -2,7 +2,7 @@
 extends: base.yaml
 description: hybrid model 11 (stance, swing, touchdown, liftoff)
 nodes:
-  blend_stance: {params: {share: $share}}
-  blend_swing: {params: {share: $share}}
-  blend_touchdown: {params: {share: $share}}
-  blend_liftoff: {params: {share: $share}}
+  blend_stance: {params: {share: $share_stance}}
+  blend_swing: {params: {share: $share_swing}}
+  blend_touchdown: {params: {share: $share_touchdown}}
+  blend_liftoff: {params: {share: $share_liftoff}}
