@@ -93,6 +93,7 @@ class _Collector:
     def __init__(self) -> None:
         self.problems: list[Problem] = []
         self.used_constants: set[str] = set()
+        self.bad_constants: set[str] = set()
 
     def add(self, where: Where, message: str) -> None:
         problem = Problem(where[0], where[1], message)
@@ -100,20 +101,27 @@ class _Collector:
             self.problems.append(problem)
 
 
+REPORTED = object()  # a value whose problem is already reported (e.g. a bad constant)
+
+
 def _constant(value: Any, constants: dict, where: Where, what: str, out: _Collector) -> Any:
-    """'$name' -> the constant's value; a constant may name another ('share_swing: $share')."""
+    """'$name' -> the constant's value; a constant may name another ('share_swing: $share').
+    REPORTED when that is a problem already reported (unknown, a cycle, not finite), so the
+    places that use it do not repeat it."""
     seen: list[str] = []
     while isinstance(value, str) and value.startswith("$"):
         name = value[1:]
         if name not in constants:
             out.add(where, f"{what}: unknown constant {show(name)}{suggest(name, constants)}")
-            return None
+            return REPORTED
         if name in seen:
             out.add(where, f"{what}: constants refer to each other in a cycle: "
                            + " -> ".join(f"${n}" for n in [*seen, name]))
-            return None
+            return REPORTED
         seen.append(name)
         out.used_constants.add(name)
+        if name in out.bad_constants:
+            return REPORTED
         value = constants[name]
     return value
 
@@ -142,11 +150,14 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
     """A parameter's value for each lane: scalar, per-lane list, or label/group mapping."""
     what = f"node '{node_id}' param '{pname}'"
     value = _constant(value, constants, where, what, out)
+    if value is REPORTED:
+        return None
     if isinstance(value, list):
         if len(value) != len(labels):
             out.add(where, f"{what}: {len(value)} values for {len(labels)} lanes {labels}")
             return None
-        return [_constant(v, constants, where, what, out) for v in value]
+        values = [_constant(v, constants, where, what, out) for v in value]
+        return None if any(v is REPORTED for v in values) else values
     if isinstance(value, dict):
         per_lane: list[Any] = [None] * len(labels)
         for key, v in value.items():
@@ -157,6 +168,8 @@ def _lane_values(node_id: str, pname: str, value: Any, labels: list[str], groups
                                    f"{suggest(key, [*labels, *groups])}")
                     return None
                 per_lane[labels.index(m)] = _constant(v, constants, where, what, out)
+        if any(v is REPORTED for v in per_lane):
+            return None
         missing = [labels[i] for i, v in enumerate(per_lane) if v is None]
         if missing:
             out.add(where, f"{what}: no value for lanes {missing}")
@@ -228,6 +241,8 @@ def _build_node(nid: str, spec, res: Resolved, out: _Collector) -> NodeInst | No
         if _takes_list(fields[pname]) and not isinstance(value, dict):
             # a list-valued parameter given as a list is one value for every lane
             value = _constant(value, g.constants, pwhere, f"node '{nid}' param '{pname}'", out)
+            if value is REPORTED:
+                continue
             lanes = [value] * len(labels)
         else:
             lanes = _lane_values(nid, pname, value, labels, g.groups, g.constants, pwhere, out)
@@ -352,6 +367,7 @@ def build(res: Resolved) -> Graph:
     for name, value in g.constants.items():
         bad = _nonfinite(value)
         if bad is not None:
+            out.bad_constants.add(name)
             out.add(res.const_where.get(name, (res.file, None)),
                     f"constant {show(name)}: NaN and infinite values are not allowed "
                     f"(got {show(bad)})")
@@ -379,7 +395,7 @@ def build(res: Resolved) -> Graph:
         dst = _lookup_port(edge.to, nodes, g.nodes, where, "to", out)
         weight = _constant(edge.weight, g.constants, where, f"edge {edge.from_} -> {edge.to} "
                                                             "weight", out)
-        if src is None or dst is None or weight is None:
+        if src is None or dst is None or weight is REPORTED:
             continue
         (snode, sname, sport), (dnode, dname, dport) = src, dst
         text = f"edge {edge.from_} -> {edge.to}"

@@ -115,8 +115,9 @@ class _Loader(_Base):
         try:
             return super().construct_object(node, deep)
         except (ValueError, OverflowError) as exc:  # e.g. an int of 5000 digits, a bad date
+            why = "a number with too many digits" if "digits" in str(exc) else str(exc)
             raise GraphError([Problem(self.source_name, node.start_mark.line + 1,
-                                      f"cannot read this value: {exc}")]) from None
+                                      f"cannot read this value: {why}")]) from None
 
 
 def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> LineDict:

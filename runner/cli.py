@@ -81,6 +81,22 @@ def _seeds(text: str) -> list[int]:
         raise argparse.ArgumentTypeError(f"comma-separated seeds: {exc}") from None
 
 
+def _output_file(path: str, flag: str) -> Path:
+    """A file the command will write: refused (one line) if it is a folder or its folder
+    does not exist, before any work is done."""
+    from blocks.errors import UserError
+
+    out = Path(path)
+    if out.is_dir():
+        raise UserError(f"{path!r} is a folder; give a file name", flag)
+    parent = out.absolute().parent
+    if not parent.is_dir():
+        raise UserError(f"{str(parent)!r} is not a folder", flag)
+    if not os.access(parent, os.W_OK):
+        raise UserError(f"{str(parent)!r} is not writable", flag)
+    return out
+
+
 def _cmd_validate(args) -> int:
     from blocks import load
     from blocks.errors import UserError, one_line
@@ -108,8 +124,7 @@ def _cmd_visualize(args) -> int:
     if Path(args.out).suffix.lower() not in (".svg", ".png", ".dot", ".mmd"):
         raise UserError(f"{args.out!r}: the diagram must end in .svg, .png, .dot or .mmd",
                         "-o")
-    if Path(args.out).is_dir():
-        raise UserError(f"{args.out!r} is a folder; give the diagram's file name", "-o")
+    _output_file(args.out, "-o")
     graph = load(args.file)
     write_diagram(graph, Path(args.out))
     print(f"wrote {args.out}")
@@ -142,7 +157,7 @@ def _cmd_schema(args) -> int:
     if args.out:
         from blocks.atomic import write_text
 
-        write_text(args.out, text + "\n")
+        write_text(_output_file(args.out, "-o"), text + "\n")
     else:
         print(text)
     return 0
@@ -241,6 +256,8 @@ def _cmd_compare(args) -> int:
 
     from .analyze import compare
 
+    if args.out:
+        _output_file(args.out, "-o")
     thesis = None
     if args.thesis:
         if args.thesis not in TABLES:
@@ -313,8 +330,7 @@ def _cmd_learn_predictor(args) -> int:
 
     if args.smooth > args.bins:
         raise UserError(f"must be at most --bins ({args.bins}), got {args.smooth}", "--smooth")
-    if Path(args.output).is_dir():
-        raise UserError(f"{args.output!r} is a folder; give the predictor file's name", "-o")
+    _output_file(args.output, "-o")
     check_run_folder(args.run_dir)
     data = learn(load_traces(args.run_dir), start=args.start, bins=args.bins,
                  smooth=args.smooth, margin=args.margin, load_ratio=args.load_ratio)

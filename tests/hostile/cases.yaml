@@ -1,0 +1,647 @@
+# The hostile corpus: what a new user, or a hostile one, may feed `blocks`. Each case runs
+# through runner.cli.main in-process (tests/test_hostile.py) and must exit with `exit`
+# (default 2) printing exactly `lines` lines on stderr (default: one per `expect`), each a
+# located line ("file:line: ...", "file: ...", "--flag: ..." or "blocks CMD: ..."), no
+# traceback, and each `expect` substring on one of them.
+#
+# args: the command line; {tmp} is the case's own folder, {graphs} the project's graphs/,
+#   {osc} and {reflex} copies of a short oscillator and reflex run folder inside {tmp}.
+# files: written into {tmp} first: text, or {hex: ...}, {fifo: true}, {dir: true},
+#   {big: BYTES}, {symlink: TARGET}.
+
+# --- names reach generated code: identifiers only -------------------------------------
+- name: injection_node_id
+  files:
+    g.yaml: |
+      nodes:
+        "a\nimport os; os.system('touch {tmp}/PWNED')\nb": {type: constant}
+        g: {type: gain}
+      edges:
+        - {from: g.y, to: g.u, delay: 1ms}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id 'a\\nimport os; os.system("]
+- name: injection_node_id_run_never_executes
+  files:
+    g.yaml: |
+      nodes:
+        "x\nimport os; os.system('touch {tmp}/PWNED')\n": {type: constant}
+  args: [run, "{tmp}/g.yaml", --duration, "0.05", --out, "{tmp}/run"]
+  expect: ["g.yaml:2: node id"]
+- name: injection_in_edge_ref
+  files:
+    g.yaml: |
+      nodes:
+        a: {type: constant}
+        g: {type: gain}
+      edges:
+        - {from: "a.y\nimport os", to: g.u}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge from 'a.y\\nimport os': expected node.port"]
+- name: port_name_with_statement
+  files:
+    g.yaml: |
+      nodes:
+        a: {type: constant}
+        g: {type: gain}
+      edges:
+        - {from: a.y, to: "g.u; __import__('os')"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge to"]
+- name: node_id_with_space
+  files:
+    g.yaml: "nodes:\n  my node: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id 'my node'"]
+- name: node_id_starting_with_digit
+  files:
+    g.yaml: "nodes:\n  '1st': {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id '1st'"]
+- name: node_id_not_ascii
+  files:
+    g.yaml: "nodes:\n  größe: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id 'größe'"]
+- name: node_id_too_long
+  files:
+    g.yaml: "nodes:\n  aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id", "at most 100 characters"]
+  lines: 1
+- name: node_id_a_number
+  files:
+    g.yaml: "nodes:\n  7: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node id 7"]
+- name: edge_name_hostile
+  files:
+    g.yaml: |
+      nodes:
+        a: {type: constant}
+        g: {type: gain}
+      edges:
+        - {from: a.y, to: g.u, name: "w; x"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge name 'w; x'"]
+- name: lane_set_name_hostile
+  files:
+    g.yaml: |
+      lanes:
+        "legs\n": [FL, FR]
+      nodes:
+        a: {type: constant}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: lane set name 'legs\\n'"]
+- name: lane_label_hostile
+  files:
+    g.yaml: |
+      lanes:
+        legs: [FL, "F R"]
+      nodes:
+        a: {type: constant, lanes: legs}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: lane label 'F R'"]
+- name: lane_label_twice
+  files:
+    g.yaml: |
+      lanes:
+        legs: [FL, FL]
+      nodes:
+        a: {type: constant, lanes: legs}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: lane set 'legs': lane 'FL': it appears twice"]
+- name: group_name_hostile
+  files:
+    g.yaml: |
+      lanes: {legs: [FL, FR]}
+      groups:
+        "fore)": [FL]
+      nodes:
+        a: {type: constant, lanes: legs}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: group name 'fore)'"]
+- name: map_name_hostile
+  files:
+    g.yaml: |
+      lanes: {legs: [FL, FR]}
+      maps:
+        "x-y": {FL: FR, FR: FL}
+      nodes:
+        a: {type: constant, lanes: legs}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: lane map name 'x-y'"]
+- name: map_label_hostile
+  files:
+    g.yaml: |
+      lanes: {legs: [FL, FR]}
+      maps:
+        swap: {FL: "FR\n", FR: FL}
+      nodes:
+        a: {type: constant, lanes: legs}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: lane label 'FR\\n'"]
+- name: constant_name_hostile
+  files:
+    g.yaml: |
+      constants:
+        "k k": 1.0
+      nodes:
+        a: {type: constant}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: constant name 'k k'"]
+- name: lanes_name_hostile
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, lanes: 'le gs'}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: lane set name 'le gs'"]
+
+# --- range checks where values are parsed ---------------------------------------------
+- name: lanes_huge
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, lanes: 100000000}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a': lanes must be 1 to 1024, got 100000000"]
+- name: lanes_zero
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, lanes: 0}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a': lanes must be 1 to 1024"]
+- name: delay_negative_number
+  files:
+    g.yaml: |
+      nodes:
+        a: {type: constant}
+        g: {type: gain}
+      edges:
+        - from: a.y
+          to: g.u
+          delay: -0.012
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:7: edge a.y -> g.u: delay: a duration cannot be negative"]
+- name: delay_negative_string
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: '-12ms'}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: delay: a duration cannot be negative"]
+- name: delay_nan
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: .nan}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: delay: a duration must be finite"]
+- name: delay_inf
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: .inf}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: delay: a duration must be finite"]
+- name: delay_too_long
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: 1e9ms}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: delay: 1e+06 s is longer than the longest delay, 10 s"]
+- name: delay_too_many_steps
+  files:
+    g.yaml: "dt: 1us\nnodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: 5s}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:6: edge a.y -> g.u: delay of 5000000 control steps; the limit is 100000"]
+- name: delay_not_whole_steps
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: 1.5ms}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: delay 1.5 ms is not a whole number of control steps"]
+- name: dt_zero
+  files:
+    g.yaml: "dt: 0\nnodes:\n  a: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: dt: the control step must be 1 us to 1 s, got 0 s"]
+- name: dt_negative
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\ndt: -1ms\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: dt: a duration cannot be negative"]
+- name: dt_nan
+  files:
+    g.yaml: "dt: .nan\nnodes:\n  a: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: dt: a duration must be finite"]
+- name: dt_too_large
+  files:
+    g.yaml: "dt: 2\nnodes:\n  a: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: dt: the control step must be 1 us to 1 s, got 2 s"]
+- name: param_nan
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, params: {value: .nan}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a' param 'value': NaN and infinite values are not allowed (got nan)"]
+- name: param_inf
+  files:
+    g.yaml: "nodes:\n  a: {type: sine, params: {amplitude: .inf}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a' param 'amplitude': NaN and infinite values are not allowed (got inf)"]
+- name: param_minus_inf
+  files:
+    g.yaml: "nodes:\n  a: {type: integrator, params: {lo: -.inf}}\n  c: {type: constant}\nedges:\n  - {from: c.y, to: a.u}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a' param 'lo': NaN and infinite values are not allowed (got -inf)"]
+- name: param_nan_as_text
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, params: {value: 'nan'}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a' param 'value': NaN and infinite values are not allowed"]
+- name: param_nan_in_one_lane
+  files:
+    g.yaml: "lanes: {legs: [FL, FR]}\nnodes:\n  a: {type: constant, lanes: legs, params: {value: [1.0, .nan]}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: node 'a' param 'value' lane FR: NaN and infinite values are not allowed"]
+- name: param_huge_int
+  files:
+    g.yaml: "nodes:\n  a: {type: constant, params: {value: 1000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: node 'a' param 'value'"]
+- name: plant_start_pose_nan
+  files:
+    g.yaml: "extends: {graphs}/base.yaml\nnodes:\n  plant: {params: {hip0: [8.0, .nan, -10.0, 10.0]}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: node 'plant' param 'hip0': NaN and infinite values are not allowed"]
+- name: plant_height_inf
+  files:
+    g.yaml: "extends: {graphs}/base.yaml\nnodes:\n  plant: {params: {min_height: .inf}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: node 'plant' param 'min_height': NaN and infinite values are not allowed"]
+- name: weight_nan
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, weight: .nan}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: weight must be a finite number, got nan"]
+- name: weight_inf_as_text
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, weight: 'inf'}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: weight must be a finite number, got inf"]
+- name: weight_from_nan_constant
+  files:
+    g.yaml: "constants: {w: .nan}\nnodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, weight: $w}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: constant 'w': NaN and infinite values are not allowed"]
+- name: init_nan
+  files:
+    g.yaml: "nodes:\n  a: {type: constant}\n  g: {type: gain}\nedges:\n  - {from: a.y, to: g.u, delay: 2ms, init: .nan}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:5: edge a.y -> g.u: init must be a finite number, got nan"]
+- name: constant_inf_in_list
+  files:
+    g.yaml: "constants:\n  pose: [1.0, .inf]\nnodes:\n  a: {type: constant}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: constant 'pose': NaN and infinite values are not allowed (got inf)"]
+- name: unknown_terrain_param
+  files:
+    g.yaml: "extends: {graphs}/base.yaml\nnodes:\n  plant: {params: {terrain: moon}}\n"
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: node 'plant' param 'terrain': Value error, unknown terrain"]
+
+# --- what a graph file may be -----------------------------------------------------------
+- name: empty_file
+  files: {g.yaml: ""}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: the file is empty"]
+- name: comments_only
+  files: {g.yaml: "# nothing here\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: the file is empty"]
+- name: no_nodes
+  files: {g.yaml: "nodes: {}\nedges: []\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: the graph has no nodes"]
+- name: file_is_a_list
+  files: {g.yaml: "- a\n- b\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: a graph file must be a mapping"]
+- name: binary_file
+  files: {g.yaml: {hex: "6e6f6465733a0a00ff00ff7f454c46"}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: binary data (a NUL byte)"]
+- name: not_utf8
+  files: {g.yaml: {hex: "6e6f6465733a0a2020e9743a207b747970653a20636f6e7374616e747d0a"}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: not UTF-8 text (byte 0xe9)"]
+- name: control_character
+  files: {g.yaml: "nodes:\n  a: {type: constant}\n  b: {type: \"gain\x1b[2J\"}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: control character U+001B"]
+- name: complex_key
+  files: {g.yaml: "nodes:\n  ? [a, b]\n  : {type: constant}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: a key must be a plain name, not a list or mapping"]
+- name: complex_key_flow
+  files: {g.yaml: "constants: {{a: 1}: 2}\nnodes:\n  a: {type: constant}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: a key must be a plain name"]
+- name: duplicate_key
+  files: {g.yaml: "nodes:\n  a: {type: constant}\n  a: {type: gain}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: key 'a' appears twice"]
+- name: anchor_alias
+  files: {g.yaml: "constants:\n  a: &x [1, 2]\n  b: *x\nnodes:\n  n: {type: constant}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: anchors and aliases (&, *) are not supported"]
+- name: python_tag
+  files: {g.yaml: "nodes: !!python/object/apply:os.system ['touch {tmp}/PWNED']\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: unsupported YAML tag"]
+- name: deep_nesting
+  files: {g.yaml: "nodes: [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: nesting deeper than 32 levels"]
+- name: several_documents
+  files: {g.yaml: "nodes:\n  a: {type: constant}\n---\nnodes: {}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: not valid YAML"]
+- name: bad_date_value
+  files: {g.yaml: "nodes:\n  a: {type: constant, params: {value: 2001-13-45}}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: cannot read this value: month must be in 1..12"]
+- name: too_many_digits
+  files: {g.yaml: {digits: 5000}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:2: cannot read this value: a number with too many digits"]
+- name: huge_file
+  files: {g.yaml: {big: 1000010}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml: larger than 1000000 bytes; a graph file is capped at 1000000 bytes"]
+- name: graph_is_a_folder
+  files: {g.yaml: {dir: true}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml: is a folder; expected a graph file"]
+- name: graph_is_a_fifo
+  files: {g.yaml: {fifo: true}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml: is not a regular file (a FIFO, device or socket)"]
+- name: graph_is_dev_zero
+  args: [validate, /dev/zero]
+  expect: ["/dev/zero: is not a regular file"]
+- name: graph_symlink_to_dev_zero
+  files: {g.yaml: {symlink: /dev/zero}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml: is not a regular file"]
+- name: graph_missing
+  args: [validate, "{tmp}/nope.yaml"]
+  expect: ["nope.yaml: cannot read graph file: No such file or directory"]
+- name: extends_a_folder
+  files: {g.yaml: "extends: .\nnodes:\n  a: {type: constant}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: extends: '.' is a folder; name a graph file"]
+- name: extends_dev_zero
+  files: {g.yaml: "extends: /dev/zero\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: extends: '/dev/zero' is not a regular file"]
+- name: extends_a_fifo
+  files: {g.yaml: "extends: base.yaml\n", base.yaml: {fifo: true}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: extends: 'base.yaml' is not a regular file"]
+- name: extends_missing
+  files: {g.yaml: "extends: nope.yaml\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:1: extends: no such file 'nope.yaml'"]
+- name: extends_cycle
+  files: {a.yaml: "extends: b.yaml\n", b.yaml: "extends: a.yaml\n"}
+  args: [validate, "{tmp}/a.yaml"]
+  expect: ["'extends' forms a cycle"]
+- name: unused_constant_is_a_warning
+  files: {g.yaml: "constants:\n  spare: 1.0\nnodes:\n  a: {type: constant}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  exit: 0
+  expect: ["g.yaml:2: warning: constant 'spare' is not used"]
+
+# --- predictor files: blamed on themselves; one bad file does not stop the others -------
+- name: predictor_missing_other_files_still_validated
+  files: {g.yaml: &pred "nodes:\n  p: {type: constant}\n  pred: {type: cpg.predictor, params: {file: ./pred.json, leg: FL}}\nedges:\n  - {from: p.y, to: pred.phase}\n"}
+  args: [validate, "{tmp}/g.yaml", "{graphs}/reflex.yaml", "{tmp}/nope.yaml"]
+  expect: ["pred.json: cannot read predictor file: No such file or directory",
+           "nope.yaml: cannot read graph file"]
+  stdout: ["reflex.yaml: ok"]
+- name: predictor_a_list
+  files: {g.yaml: *pred, pred.json: "[1, 2, 3]"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: predictor file: expected a JSON object, got a list"]
+- name: predictor_no_legs
+  files: {g.yaml: *pred, pred.json: '{"format": "blocks.predictor/1", "bins": 2}'}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: predictor file: 'legs' must map each leg"]
+- name: predictor_empty_tables
+  files: {g.yaml: *pred, pred.json: '{"format": "blocks.predictor/1", "legs": {"FL": {"stance": [], "swing": [], "touchdown": [], "liftoff": []}}}'}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: predictor file: leg 'FL' table 'stance': expected a list of at least 2 numbers"]
+- name: predictor_short_table
+  files: {g.yaml: *pred, pred.json: '{"format": "blocks.predictor/1", "legs": {"FL": {"stance": [0, 1, 0], "swing": [0, 1, 0], "touchdown": [0, 1], "liftoff": [0, 1, 0]}}}'}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: predictor file: leg 'FL' table 'touchdown': 2 bins, but other tables have 3"]
+- name: predictor_nan_in_table
+  files: {g.yaml: *pred, pred.json: '{"format": "blocks.predictor/1", "legs": {"FL": {"stance": [0, NaN], "swing": [0, 1], "touchdown": [0, 1], "liftoff": [0, 1]}}}'}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: predictor file: leg 'FL' table 'stance': every value must be a finite number"]
+- name: predictor_a_folder
+  files: {g.yaml: *pred, pred.json: {dir: true}}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json: is a folder; expected a predictor file"]
+- name: predictor_truncated
+  files: {g.yaml: *pred, pred.json: '{"format": "blocks.predictor/1", "legs": {"FL": {"stance": [0.1, 0.'}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["pred.json:1: predictor file: not valid JSON"]
+- name: predictor_wrong_leg
+  files: {g.yaml: "nodes:\n  p: {type: constant}\n  pred: {type: cpg.predictor, params: {file: {graphs}/hybrid/predictor.json, leg: XX}}\nedges:\n  - {from: p.y, to: pred.phase}\n"}
+  args: [validate, "{tmp}/g.yaml"]
+  expect: ["g.yaml:3: node 'pred': Value error, leg 'XX': the predictor file"]
+
+# --- command-line arguments -------------------------------------------------------------
+- name: duration_zero
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, "0"]
+  expect: ["--duration: must be > 0 and <= 3600 seconds, got '0'"]
+- name: duration_negative
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, "-1"]
+  expect: ["--duration: must be > 0 and <= 3600 seconds, got '-1'"]
+- name: duration_nan
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, nan]
+  expect: ["--duration: expected a finite number, got 'nan'"]
+- name: duration_huge
+  args: [run, "{graphs}/reflex.yaml", --duration, "20000"]
+  expect: ["--duration: must be > 0 and <= 3600 seconds"]
+- name: seed_negative
+  args: [run, "{graphs}/demo/oscillator.yaml", --seed, "-1"]
+  expect: ["--seed: must be >= 0 and <= 4294967295, got '-1'"]
+- name: seed_too_large
+  args: [run, "{graphs}/demo/oscillator.yaml", --seed, "4294967296"]
+  expect: ["--seed: must be >= 0 and <= 4294967295"]
+- name: seed_not_a_number
+  args: [run, "{graphs}/demo/oscillator.yaml", --seed, "1.5"]
+  expect: ["--seed: expected an integer, got '1.5'"]
+- name: sensor_delay_text
+  args: [run, "{graphs}/reflex.yaml", --sensor-delay, abc, --out, "{tmp}/run"]
+  expect: ["--sensor-delay: expected a duration like '12ms'"]
+- name: sensor_delay_huge
+  args: [run, "{graphs}/reflex.yaml", --sensor-delay, 1e9ms, --out, "{tmp}/run"]
+  expect: ["--sensor-delay: 1e+06 s is longer than the longest delay, 10 s"]
+- name: sensor_delay_negative
+  args: [run, "{graphs}/reflex.yaml", --sensor-delay=-5ms, --out, "{tmp}/run"]
+  expect: ["--sensor-delay: a duration cannot be negative"]
+- name: sensor_delay_fraction_of_a_step
+  args: [run, "{graphs}/reflex.yaml", --sensor-delay, 7.5ms, --out, "{tmp}/run"]
+  expect: ["--sensor-delay: delay 7.5 ms is not a whole number of control steps"]
+- name: noise_nan
+  args: [run, "{graphs}/reflex.yaml", --noise, nan]
+  expect: ["--noise: expected a finite number, got 'nan'"]
+- name: noise_negative
+  args: [run, "{graphs}/reflex.yaml", --noise, "-1"]
+  expect: ["--noise: must be >= 0 and <= 1, got '-1'"]
+- name: noise_above_one
+  args: [run, "{graphs}/reflex.yaml", --noise, "2"]
+  expect: ["--noise: must be >= 0 and <= 1, got '2'"]
+- name: terrain_unknown
+  args: [run, "{graphs}/reflex.yaml", --terrain, moon]
+  expect: ["--terrain: invalid choice: 'moon'"]
+- name: set_terrain_unknown
+  args: [run, "{graphs}/reflex.yaml", --set, plant.terrain=moon, --out, "{tmp}/run"]
+  expect: ["--set: node 'plant' param 'terrain': Value error, unknown terrain"]
+- name: set_negative_delay
+  args: [run, "{graphs}/reflex.yaml", --set, aep_stops_swing.delay=-0.005, --out, "{tmp}/run"]
+  expect: ["--set: 'aep_stops_swing.delay': a duration cannot be negative"]
+- name: set_nan_weight
+  args: [run, "{graphs}/reflex.yaml", --set, aep_stops_swing.weight=.nan, --out, "{tmp}/run"]
+  expect: ["--set: 'aep_stops_swing.weight': a weight is a finite number"]
+- name: set_nan_param
+  args: [run, "{graphs}/reflex.yaml", --set, plant.start_height=.nan, --out, "{tmp}/run"]
+  expect: ["--set: node 'plant' param 'start_height'"]
+- name: set_nan_constant
+  args: [run, "{graphs}/reflex.yaml", --set, b_angle=.inf, --out, "{tmp}/run"]
+  expect: ["--set: constant 'b_angle': NaN and infinite values are not allowed"]
+- name: set_without_equals
+  args: [run, "{graphs}/reflex.yaml", --set, plant.terrain, --out, "{tmp}/run"]
+  expect: ["--set: 'plant.terrain': expected KEY=VALUE"]
+- name: set_with_anchors
+  args: [run, "{graphs}/reflex.yaml", --set, "b_angle=&a [*a]", --out, "{tmp}/run"]
+  expect: ["--set: 'b_angle': anchors and aliases"]
+- name: set_unknown_node
+  args: [run, "{graphs}/reflex.yaml", --set, "plnat.terrain=flat", --out, "{tmp}/run"]
+  expect: ["--set: 'plnat.terrain': no node or named edge 'plnat' (did you mean 'plant'?)"]
+- name: record_matches_nothing
+  args: [run, "{graphs}/demo/oscillator.yaml", --record, "nope.*", --out, "{tmp}/run"]
+  expect: ["--record: pattern 'nope.*' matches no signal"]
+- name: run_graph_missing
+  args: [run, "{tmp}/nope.yaml", --out, "{tmp}/run"]
+  expect: ["nope.yaml: cannot read graph file"]
+- name: run_graph_is_a_fifo
+  files: {g.yaml: {fifo: true}}
+  args: [run, "{tmp}/g.yaml", --out, "{tmp}/run"]
+  expect: ["g.yaml: is not a regular file"]
+- name: mode_unknown
+  args: [run, "{graphs}/demo/oscillator.yaml", --mode, fast]
+  expect: ["--mode: invalid choice: 'fast'"]
+- name: out_not_empty
+  files: {old/run.json: "{}", old/metrics.json: "{}"}
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, "0.05", --out, "{tmp}/old"]
+  expect: ["--out: '{tmp}/old' is not empty (a previous run?); give a new folder, or --force"]
+- name: out_force_on_a_folder_that_is_not_a_run
+  files: {old/notes.txt: "mine"}
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, "0.05", --out, "{tmp}/old", --force]
+  expect: ["--out: '{tmp}/old' is not empty and holds no run"]
+- name: out_force_replaces_a_run
+  files: {old/run.json: "{}", old/metrics.json: "{}", old/figures/x.png: "x"}
+  args: [run, "{graphs}/demo/oscillator.yaml", --duration, "0.05", --out, "{tmp}/old", --force]
+  exit: 0
+  expect: []
+  creates: [old]
+  gone: [old/metrics.json, old/figures]
+- name: out_is_a_file
+  files: {taken: "x"}
+  args: [run, "{graphs}/demo/oscillator.yaml", --out, "{tmp}/taken"]
+  expect: ["--out: '{tmp}/taken' exists and is not a folder"]
+- name: out_under_a_file
+  files: {taken: "x"}
+  args: [run, "{graphs}/demo/oscillator.yaml", --out, "{tmp}/taken/run"]
+  expect: ["--out: cannot"]
+- name: analyze_window_text
+  args: [analyze, "{reflex}", --window, abc]
+  expect: ["--window: expected A:B in seconds"]
+- name: analyze_window_backwards
+  args: [analyze, "{reflex}", --window, "5:2"]
+  expect: ["--window: the window must start at 0 or later and end after it starts"]
+- name: analyze_missing_folder
+  args: [analyze, "{tmp}/nope"]
+  expect: ["nope: no such folder; give a run folder"]
+- name: analyze_corrupt_traces
+  files: {reflex/traces.npz: "this is not a zip file"}
+  args: [analyze, "{reflex}"]
+  expect: ["traces.npz: not a readable .npz (zip) file"]
+- name: analyze_truncated_traces
+  files: {reflex/traces.npz: {truncate_copy: traces.npz}}
+  args: [analyze, "{reflex}"]
+  expect: ["traces.npz:"]
+- name: analyze_corrupt_run_json
+  files: {reflex/run.json: '{"status": "completed", "duration_'}
+  args: [analyze, "{reflex}"]
+  expect: ["run.json:1: not valid JSON"]
+- name: analyze_run_json_a_list
+  files: {reflex/run.json: "[1, 2]"}
+  args: [analyze, "{reflex}"]
+  expect: ["run.json: expected a JSON object, got a list"]
+- name: analyze_run_json_wrong_fields
+  files: {reflex/run.json: '{"status": 3, "duration_s": "long"}'}
+  args: [analyze, "{reflex}"]
+  expect: ["run.json: not a run.json written by `blocks run`"]
+- name: cpg_report_on_a_reflex_run
+  args: [cpg-report, "{reflex}"]
+  expect: ["blocks cpg-report: not a passive hybrid run: no signal for role 'cpg_phase'"]
+- name: learn_predictor_bins_zero
+  args: [learn-predictor, "{reflex}", -o, "{tmp}/p.json", --bins, "0"]
+  expect: ["--bins: must be >= 2 and <= 4096, got '0'"]
+- name: learn_predictor_smooth_above_bins
+  args: [learn-predictor, "{reflex}", -o, "{tmp}/p.json", --bins, "8", --smooth, "9"]
+  expect: ["--smooth: must be at most --bins (8), got 9"]
+- name: learn_predictor_on_a_reflex_run
+  args: [learn-predictor, "{reflex}", -o, "{tmp}/p.json"]
+  expect: ["not a passive hybrid run"]
+- name: render_fps_zero
+  args: [render, "{reflex}", --fps, "0"]
+  expect: ["--fps: must be >= 1 and <= 240, got '0'"]
+- name: render_output_suffix
+  args: [render, "{reflex}", -o, "{tmp}/walk.txt"]
+  expect: ["-o: '{tmp}/walk.txt': the video must end in .mp4"]
+- name: render_a_run_without_plant
+  args: [render, "{osc}", -o, "{tmp}/walk.mp4"]
+  expect: ["traces.npz: no pose log (replay_qpos)"]
+- name: bench_steps_zero
+  args: [bench, --steps, "0"]
+  expect: ["--steps: must be >= 1 and <= 10000000, got '0'"]
+- name: bench_graph_without_plant
+  args: [bench, "{graphs}/demo/oscillator.yaml", --steps, "10"]
+  expect: ["oscillator.yaml: bench GRAPH times a closed loop: the graph has no boundary block"]
+- name: compare_without_metrics
+  args: [compare, "{osc}"]
+  expect: ["metrics.json: no metrics.json; run `blocks analyze` on the folder first"]
+- name: compare_corrupt_metrics
+  files: {reflex/metrics.json: '{"status": "completed", "legs": {"FL": 1}}'}
+  args: [compare, "{reflex}"]
+  expect: ["metrics.json: not a metrics.json written by `blocks analyze`"]
+- name: compare_unknown_thesis_table
+  args: [compare, "{reflex}", --thesis, "9.9Z"]
+  expect: ["--thesis: unknown table '9.9Z'"]
+- name: visualize_bad_suffix
+  args: [visualize, "{graphs}/reflex.yaml", -o, "{tmp}/d.jpg"]
+  expect: ["-o: '{tmp}/d.jpg': the diagram must end in .svg, .png, .dot or .mmd"]
+- name: schema_into_a_folder
+  args: [schema, -o, "{tmp}"]
+  expect: ["-o: '{tmp}' is a folder; give a file name"]
+- name: experiment_negative_seed
+  args: [experiment, reflex, --seeds, "0,-1"]
+  expect: ["--seeds: comma-separated seeds: must be >= 0"]
+- name: experiment_zero_workers
+  args: [experiment, hybrid, --workers, "0"]
+  expect: ["--workers: must be >= 1 and <= 64, got '0'"]
+- name: unknown_command
+  args: [frobnicate]
+  expect: ["blocks: command: invalid choice: 'frobnicate'"]
+- name: validate_without_files
+  args: [validate]
+  expect: ["blocks validate: the following arguments are required: files"]
+- name: plugin_missing
+  args: [validate, "{graphs}/reflex.yaml", --plugin, "no_such_plugin_module"]
+  expect: ["no_such_plugin_module"]
