@@ -312,9 +312,14 @@ def _cmd_experiment(args) -> int:
     from . import experiments, hybrid_experiments
 
     seeds = args.seeds
-    module = experiments if args.name == "reflex" else hybrid_experiments
     out = args.out or f"runs/experiments/{args.name}"
     args.out = out
+    if args.name == "chapter72":   # studies: studies/reflex_conditions, fig7_16, fig7_17
+        from . import chapter72
+
+        print(chapter72.run_all(Path(out), workers=args.workers).read_text())
+        return 0
+    module = experiments if args.name == "reflex" else hybrid_experiments
     module.run_all(Path(out), duration=args.duration, seeds=seeds, workers=args.workers)
     print(Path(args.out, "summary.md").read_text())
     return 0
@@ -452,7 +457,9 @@ def build_parser() -> argparse.ArgumentParser:
         s.set_defaults(fn=fn)
 
     s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
-    s.add_argument("name", choices=("reflex", "hybrid"))
+    s.add_argument("name", choices=("reflex", "hybrid", "chapter72"),
+                   help="chapter72: the studies of section 7.2 (Figs. 7.16-7.17, Tables "
+                        "7.8-7.12; seeds and duration from the study files)")
     s.add_argument("--out", help="default runs/experiments/NAME")
     s.add_argument("--duration", type=_positive_seconds(MAX_DURATION_S), default=60.0,
                    help="flat-ground runs (s)")
