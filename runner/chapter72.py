@@ -206,8 +206,9 @@ def comparisons(rows: list[dict], reflex: list[dict], best_cells: dict) -> list[
     base = _cells(reflex, "condition")
     lines = ["## Tables 7.9-7.12: the reflex controller against the hybrid models", "",
              "Means over legs and seeds 0-4 (T_st and T_sw: the mean ± the within-run sd, "
-             "each averaged over legs; β: duty factor). Thesis values in brackets where the thesis gives them (its "
-             "scalar rows; a dash where a model was not run, e.g. model 4 fell under delay).",
+             "each averaged over legs; β: duty factor). Thesis values in brackets where the "
+             "thesis gives them (its scalar rows; none where it did not run a model, e.g. "
+             "model 4 under delay, where it fell).",
              ""]
     for cond, table in zip(CONDITIONS, ("7.9", "7.10", "7.11", "7.12"), strict=True):
         if (cond,) not in base:
