@@ -153,7 +153,12 @@ def _cmd_list(args) -> int:
 def _cmd_schema(args) -> int:
     from blocks.spec import json_schema
 
-    text = json.dumps(json_schema(), indent=2)
+    if args.study:
+        from .study import study_schema
+
+        text = json.dumps(study_schema(), indent=2)
+    else:
+        text = json.dumps(json_schema(), indent=2)
     if args.out:
         from blocks.atomic import write_text
 
@@ -398,8 +403,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("type", nargs="?")
     s.set_defaults(fn=_cmd_list)
 
-    s = sub.add_parser("schema", help="JSON Schema of the graph file format")
+    s = sub.add_parser("schema", help="JSON Schema of the graph (or study) file format")
     s.add_argument("-o", "--out")
+    s.add_argument("--study", action="store_true", help="the study file format instead")
     s.set_defaults(fn=_cmd_schema)
 
     s = sub.add_parser("run", help="step a graph and write a run folder")

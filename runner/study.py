@@ -222,6 +222,14 @@ class Study:
         return self._node_cache[gname]
 
 
+def study_schema() -> dict:
+    """The JSON Schema of a study file, for editors (`blocks schema --study`)."""
+    schema = StudySpec.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "blocks study file"
+    return schema
+
+
 def _yaml_value(v) -> str:
     return json.dumps(v) if isinstance(v, str) else repr(v) if isinstance(v, float) else str(v)
 
