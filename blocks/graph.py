@@ -129,12 +129,18 @@ def _constant(value: Any, constants: dict, where: Where, what: str, out: _Collec
 def _nonfinite(value: Any) -> Any:
     """The first NaN or infinite number in ``value`` (a number, a list or tuple of them, a
     mapping), else None."""
+    if type(value) is float:  # the common case, fast: inf - inf and nan - nan are nan
+        return None if value - value == 0.0 else value
     if isinstance(value, bool):
         return None
     if isinstance(value, float | int):
         return None if is_finite_number(value) else value
     if isinstance(value, list | tuple):
-        return next((v for v in map(_nonfinite, value) if v is not None), None)
+        for v in value:
+            bad = (None if v - v == 0.0 else v) if type(v) is float else _nonfinite(v)
+            if bad is not None:
+                return bad
+        return None
     if isinstance(value, dict):
         return _nonfinite(list(value.values()))
     return None

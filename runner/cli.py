@@ -187,7 +187,7 @@ def _run_interrupted(args, signal_name: str) -> int:
 
     out = write_interrupted(args.folder, signal_name)
     where = f" -> {out}" if out else ""
-    print(f"interrupted ({signal_name}){where}", file=sys.stderr)
+    print(f"blocks run: interrupted ({signal_name}){where}", file=sys.stderr)
     return EXIT_INTERRUPTED
 
 
@@ -509,6 +509,16 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+_PARSERS: list[argparse.ArgumentParser] = []
+
+
+def _parser() -> argparse.ArgumentParser:
+    """build_parser(), made once per process (parse_args leaves a parser as it was)."""
+    if not _PARSERS:
+        _PARSERS.append(build_parser())
+    return _PARSERS[0]
+
+
 def main(argv: list[str] | None = None) -> int:
     """The command line; returns the exit code (0 ok, 2 user mistake, 1 bug, 130 interrupt)."""
     from .signals import install
@@ -523,7 +533,7 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv: list[str] | None) -> int:
     args = None
     try:
-        args = build_parser().parse_args(argv)
+        args = _parser().parse_args(argv)
         if getattr(args, "prepare", None):
             args.prepare(args)
         from blocks.block import load_plugins
@@ -547,7 +557,7 @@ def _boundary(args, exc: BaseException) -> int:
         hook = getattr(args, "on_interrupt", None)
         if hook is not None:
             return hook(args, signal_name(interrupt))
-        print(f"interrupted ({signal_name(interrupt)})", file=sys.stderr)
+        print(f"blocks: interrupted ({signal_name(interrupt)})", file=sys.stderr)
         return EXIT_INTERRUPTED
     if isinstance(exc, SystemExit):  # --help, or a command that exits on purpose
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
