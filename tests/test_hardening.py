@@ -138,3 +138,18 @@ def test_an_interrupt_while_writing_keeps_the_steps(tmp_path):
     assert run["status"] == "interrupted" and "ended 'completed'" in run["reason"]
     with np.load(path / "traces.npz") as traces:
         assert len(traces["t"]) == 5
+
+
+def test_a_bug_prints_its_traceback_and_says_so(capsys, monkeypatch):
+    from runner import cli
+
+    def broken(args):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(cli, "_cmd_list", broken)
+    monkeypatch.setattr(cli, "_PARSERS", [])  # rebuilt with the broken command
+    assert cli.main(["list"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" in err and "ZeroDivisionError: a bug" in err
+    assert err.strip().endswith("this is a bug in blocks; please report it (with the "
+                                "traceback above)")
