@@ -1,4 +1,5 @@
-"""The thesis's published figures, for side-by-side columns (Table 7.2, Ferreira 2014)."""
+"""The thesis's published figures, for side-by-side columns (Tables 7.2 and 7.9, Ferreira
+2014)."""
 
 from __future__ import annotations
 
@@ -51,3 +52,82 @@ def table_7_2(experiment: str) -> dict[str, str]:
 
 
 TABLES = {f"7.2{c}": c for c in _COLUMNS}
+
+
+# Table 7.9 (flat ground, no noise, no delay): the reflex controller beside the hybrid models of
+# Table 7.8 (4, 9 and 11A at 60 % CPG share, 11B at 40 %). Its reflex column is experiment A of
+# Table 7.2 (the same values), so only the reward is owned here; the rest is read from _T72.
+_T79_REFLEX_REWARD = "0.341"
+_T79_HYBRID = {
+    "T_sw": [("0.106 ± 0.069", "0.107 ± 0.076", "0.102 ± 0.075", "0.112 ± 0.072"),
+             ("0.109 ± 0.067", "0.115 ± 0.075", "0.104 ± 0.076", "0.107 ± 0.072"),
+             ("0.123 ± 0.005", "0.121 ± 0.005", "0.122 ± 0.004", "0.118 ± 0.003"),
+             ("0.123 ± 0.006", "0.118 ± 0.005", "0.120 ± 0.004", "0.121 ± 0.004")],
+    "T_st": [("0.265 ± 0.136", "0.300 ± 0.148", "0.280 ± 0.135", "0.289 ± 0.157"),
+             ("0.254 ± 0.134", "0.301 ± 0.158", "0.280 ± 0.140", "0.322 ± 0.153"),
+             ("0.596 ± 0.008", "0.593 ± 0.006", "0.594 ± 0.006", "0.593 ± 0.008"),
+             ("0.597 ± 0.007", "0.597 ± 0.008", "0.596 ± 0.008", "0.590 ± 0.008")],
+    "β": [("0.715", "0.738", "0.733", "0.721"),
+          ("0.698", "0.724", "0.730", "0.751"),
+          ("0.829", "0.831", "0.830", "0.834"),
+          ("0.830", "0.835", "0.832", "0.830")],
+}
+_T79_HYBRID_SCALARS = {
+    "disp": ("0.869", "0.872", "0.874", "0.865"),
+    "harm": ("0.018", "0.017", "0.019", "0.016"),
+    "stab": ("0.412", "0.412", "0.412", "0.412"),
+    "reward": ("0.346", "0.346", "0.347", "0.344"),
+    "speed_mps": ("0.088", "0.089", "0.089", "0.088"),
+}
+_T79_COLUMNS = ("reflex", "4", "9", "11A", "11B")
+
+
+def table_7_9(column: str) -> dict[str, str]:
+    """One column of Table 7.9 ('reflex', '4', '9', '11A' or '11B'), keyed like table_7_2."""
+    if column not in _T79_COLUMNS:
+        raise KeyError(f"Table 7.9 has columns {', '.join(_T79_COLUMNS)}, not '{column}'")
+    if column == "reflex":
+        return table_7_2("A") | {"reward": _T79_REFLEX_REWARD}
+    j = _T79_COLUMNS.index(column) - 1
+    out = {}
+    for key, per_leg in _T79_HYBRID.items():
+        for leg, row in zip(LEGS, per_leg, strict=True):
+            out[f"{key} {leg}"] = row[j]
+    out.update({k: v[j] for k, v in _T79_HYBRID_SCALARS.items()})
+    return out
+
+
+# Section 7.2: Fig. 7.16's largest CPG share per motoneuron that still walks (%), Table 7.8's
+# best models (model, CPG share %, reward), and the scalar rows of Tables 7.10-7.12 (noise,
+# delay, noise + delay): controller -> {disp, harm, stab, reward, v}. Table 7.9 (clean) is
+# read from table_7_9. Model 4 was not run under delay alone (it fell).
+FIG_7_16_MAX_SHARE = {"stance": 60, "swing": 40, "touchdown": 50, "liftoff": 90}
+TABLE_7_8 = (("11A", 60, "0.3473"), ("4", 60, "0.3460"), ("9", 60, "0.3458"),
+             ("11B", 40, "0.3443"))
+_SCALAR_ROWS = ("disp", "harm", "stab", "reward", "v")
+_T7_10_12 = {  # condition -> controller -> (disp, harm, stab, reward, v)
+    "noise": {"reflex": ("0.760", "0.025", "0.386", "0.316", "0.082"),
+              "4": ("0.885", "0.021", "0.380", "0.337", "0.092"),
+              "9": ("0.876", "0.024", "0.395", "0.343", "0.091"),
+              "11A": ("0.870", "0.020", "0.380", "0.334", "0.090"),
+              "11B": ("0.874", "0.016", "0.405", "0.343", "0.089")},
+    "delay": {"reflex": ("0.813", "0.007", "0.343", "0.303", "0.083"),
+              "9": ("0.832", "0.022", "0.343", "0.313", "0.090"),
+              "11A": ("0.818", "0.019", "0.341", "0.308", "0.091"),
+              "11B": ("0.855", "0.019", "0.316", "0.316", "0.089")},
+    "noise_delay": {"reflex": ("0.851", "0.029", "0.356", "0.324", "0.086"),
+                    "4": ("0.883", "0.015", "0.340", "0.319", "0.091"),
+                    "9": ("0.897", "0.011", "0.387", "0.339", "0.091"),
+                    "11A": ("0.898", "0.012", "0.349", "0.324", "0.092"),
+                    "11B": ("0.866", "0.021", "0.397", "0.340", "0.092")},
+}
+
+
+def _clean_scalars(column: str) -> dict[str, str]:
+    table = table_7_9(column)
+    return {k: table["speed_mps" if k == "v" else k] for k in _SCALAR_ROWS}
+
+
+CHAPTER72 = {"clean": {c: _clean_scalars(c) for c in _T79_COLUMNS},
+             **{cond: {c: dict(zip(_SCALAR_ROWS, row, strict=True)) for c, row in per.items()}
+                for cond, per in _T7_10_12.items()}}
