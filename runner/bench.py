@@ -142,7 +142,8 @@ def _bench_graph(path: str, steps: int) -> None:
     miss, hit = _compile_times(path)
     print(f"{path}: step compile {miss['step_compile_s']:.2f} s (cache {miss['step_cache']}), "
           f"cache-hit load {hit['step_compile_s']:.3f} s (cache {hit['step_cache']}); run loop "
-          f"compile {hit['loop_compile_s']:.2f} s per process")
+          f"compile {miss['loop_compile_s']:.2f} s (cache {miss['loop_cache']}), cache-hit "
+          f"load {hit['loop_compile_s']:.3f} s (cache {hit['loop_cache']})")
     sim = Simulator(load(path), mode="compiled")
     sim.prepare()
     controls = _record_controls(sim, steps)
