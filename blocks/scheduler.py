@@ -157,8 +157,12 @@ class Simulator:
                        "loop_cache": loop_how if driver_s else "none", "loop_compile_s": driver_s}
         return self.timing
 
-    def run(self, duration: float, stop_on_boundary: bool = True) -> RunResult:
-        """Step for ``duration`` seconds; Ctrl-C and boundary stops keep what was recorded."""
+    def run(self, duration: float, stop_on_boundary: bool = True,
+            after_stepping=None) -> RunResult:
+        """Step for ``duration`` seconds; Ctrl-C and boundary stops keep what was recorded.
+
+        ``after_stepping()`` is called the moment the stepping ends, before the traces are
+        gathered (the CLI starts deferring signals there, so a second Ctrl-C loses nothing)."""
         dt = self.graph.dt
         steps = int(round(duration / dt))
         rec = self._record_buffer(steps)
@@ -180,6 +184,9 @@ class Simulator:
         except (FloatingPointError, ZeroDivisionError, OverflowError, ValueError) as exc:
             status, reason = "error", f"{type(exc).__name__}: {exc}"
             done = self._done
+        finally:
+            if after_stepping is not None:
+                after_stepping()
         wall = time.perf_counter() - start
         traces = self._traces(rec[:done])
         for nid, block in self.blocks.items():

@@ -7,6 +7,7 @@ run that stops early (fall, error, Ctrl-C) still writes all of them.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import platform
 import subprocess
@@ -103,13 +104,18 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
     timing = {"load_s": time.perf_counter() - clock}
     compiled = sim.prepare()
     sim.reset(opts.seed)
+    # from the end of the stepping on, a signal waits until traces.npz and run.json are
+    # complete (then `blocks run` marks run.json 'interrupted', keeping every step)
+    held = contextlib.ExitStack()
     try:
-        result = sim.run(opts.duration)
+        result = sim.run(opts.duration,
+                         after_stepping=lambda: held.enter_context(deferred()))
+    except BaseException:
+        held.close()
+        raise
     finally:
         sim.close()
-    # the stepping is over: a signal now waits until traces.npz and run.json are complete
-    # (then `blocks run` marks run.json 'interrupted', keeping every step)
-    with deferred():
+    with held, deferred():
         timing.update(compiled)
         timing["simulate_s"] = result.wall_s
         run = {
