@@ -31,8 +31,7 @@ def add_delay(res: Resolved, delay: str | float) -> None:
     spec = res.spec
     for i, e in enumerate(spec.edges):
         if e.from_.split(".")[0] in boundary:
-            spec.edges[i] = e.model_copy(update={"delay": delay})
-            res.edge_key_where[(i, "delay")] = ("--sensor-delay", None)
+            spec.edges[i] = e.set_key("delay", delay, ("--sensor-delay", None))
 
 
 def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
@@ -55,9 +54,7 @@ def _splice_noise(res: Resolved, bid: str, pname: str, port, share: float,
         spec.edges[i] = spec.edges[i].model_copy(
             update={key: f"{nid}.y" if outgoing else f"{nid}.u"})
     link = {"from": end, "to": f"{nid}.u"} if outgoing else {"from": f"{nid}.y", "to": end}
-    spec.edges.append(EdgeSpec(**link))
-    res.edge_where.append(where)
-    res.edge_key_lines.append({})
+    spec.edges.append(EdgeSpec(**link).located(where))
 
 
 def add_noise(res: Resolved, share: float) -> None:

@@ -395,7 +395,7 @@ def build(res: Resolved) -> Graph:
     edges: list[EdgeInst] = []
     attempted: set[tuple[str, str]] = set()  # inputs whose edge failed: not "unconnected"
     for i, edge in enumerate(g.edges):
-        where = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
+        where = edge.where(None, (res.file, None))
         attempted.add(tuple(edge.to.split(".", 1)) if "." in edge.to else (edge.to, ""))
         src = _lookup_port(edge.from_, nodes, g.nodes, where, "from", out)
         dst = _lookup_port(edge.to, nodes, g.nodes, where, "to", out)

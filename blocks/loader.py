@@ -49,22 +49,14 @@ class Resolved:
     file: str
     node_where: dict[str, Where] = field(default_factory=dict)
     param_where: dict[tuple[str, str], Where] = field(default_factory=dict)
-    edge_where: list[Where] = field(default_factory=list)
-    edge_key_lines: list[dict[str, int]] = field(default_factory=list)
     files: list[str] = field(default_factory=list)
     key_where: dict[str, Where] = field(default_factory=dict)       # top-level keys (dt, ...)
     const_where: dict[str, Where] = field(default_factory=dict)     # constant name -> where
-    # a value set from the command line (--set, --sensor-delay): (edge index, key) -> where
-    edge_key_where: dict[tuple[int, str], Where] = field(default_factory=dict)
 
 
 def where_edge_key(res: Resolved, i: int, key: str) -> Where:
     """The line of one key of edge i (e.g. its 'map:'), else the edge's own line."""
-    if (i, key) in res.edge_key_where:
-        return res.edge_key_where[(i, key)]
-    file, line = res.edge_where[i] if i < len(res.edge_where) else (res.file, None)
-    lines = res.edge_key_lines[i] if i < len(res.edge_key_lines) else {}
-    return file, lines.get(key, line)
+    return res.spec.edges[i].where(key, (res.file, None))
 
 
 def edge_key(edge: EdgeSpec) -> str:
@@ -290,8 +282,8 @@ def resolve(path: str | Path, sets: list[str] | None = None,
             for pname in (spec.nodes[nid].params if spec.nodes[nid] else {}):
                 res.param_where[(nid, pname)] = (file, _where_of(raw, "nodes", nid, "params",
                                                                   pname))
-        res.edge_where = [(file, _where_of(raw, "edges", i)) for i in range(len(spec.edges))]
-        res.edge_key_lines = [_key_lines(raw, i) for i in range(len(spec.edges))]
+        for i, edge in enumerate(spec.edges):
+            edge.located((file, _where_of(raw, "edges", i)), _key_lines(raw, i))
         problems = [Problem(file, _where_of(raw, "nodes", nid), f"node '{nid}': null removes a "
                                                                 "base node, but there is no base")
                     for nid, n in spec.nodes.items() if n is None]
@@ -332,8 +324,6 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
             keep = [i for i, e in enumerate(base.edges)
                     if e.from_.split(".")[0] != nid and e.to.split(".")[0] != nid]
             base.edges = [base.edges[i] for i in keep]
-            res.edge_where = [res.edge_where[i] for i in keep]
-            res.edge_key_lines = [res.edge_key_lines[i] for i in keep]
             continue
         if nid in base.nodes:
             old = base.nodes[nid]
@@ -354,8 +344,6 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
                                     f"remove_edges: no base edge '{ref}'{suggest(ref, known)}"))
             continue
         del base.edges[idx]
-        del res.edge_where[idx]
-        del res.edge_key_lines[idx]
     inherited = base.edges[:]  # only the base's own edges can be replaced, never siblings
     for i, edge in enumerate(spec.edges):
         where = (file, _where_of(raw, "edges", i))
@@ -366,15 +354,12 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
         if idx is not None:
             idx = base.edges.index(inherited[idx])
         if idx is None:
-            base.edges.append(edge)
-            res.edge_where.append(where)
-            res.edge_key_lines.append(_key_lines(raw, i))
+            base.edges.append(edge.located(where, _key_lines(raw, i)))
         else:
             old = base.edges[idx]
             base.edges[idx] = old.model_copy(update={k: getattr(edge, k)
-                                                     for k in edge.model_fields_set})
-            res.edge_where[idx] = where
-            res.edge_key_lines[idx] = _key_lines(raw, i)
+                                                     for k in edge.model_fields_set}
+                                             ).located(where, _key_lines(raw, i))
     if problems:
         raise GraphError(problems)
 
@@ -465,8 +450,7 @@ def apply_sets(res: Resolved, sets: list[str]) -> None:
                 continue
             if is_finite_number(value):
                 value = float(value)  # the model's own type, as validation would give
-            spec.edges[idx] = spec.edges[idx].model_copy(update={tail: value})
-            res.edge_key_where[(idx, tail)] = where
+            spec.edges[idx] = spec.edges[idx].set_key(tail, value, where)
         else:
             names = list(spec.nodes) + [e.name for e in spec.edges if e.name]
             problems.append(Problem(*where, f"{show(key)}: no node or named edge {show(head)}"

@@ -11,7 +11,7 @@ import math
 import re
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 
 from .errors import show
 
@@ -47,6 +47,28 @@ class EdgeSpec(_Strict):
     init: float = Field(0.0, description="value the delay line holds before it fills")
     map: str | None = Field(None, description="lane map name (e.g. contralateral)")
     name: str | None = Field(None, description="handle for --set NAME.weight=... and removal")
+    # where the edge and each of its keys came from (file, line): travels with the edge
+    # through extends, overrides, removals and --set, so no list has to be kept in step
+    _where: tuple = PrivateAttr(default=("", None))
+    _key_where: dict = PrivateAttr(default_factory=dict)
+
+    def located(self, where: tuple, key_lines: dict[str, int] | None = None) -> EdgeSpec:
+        """Set where this edge came from (and the line of each of its keys); returns self."""
+        self._where = where
+        self._key_where = {k: (where[0], line) for k, line in (key_lines or {}).items()}
+        return self
+
+    def where(self, key: str | None = None, default: tuple = ("", None)) -> tuple:
+        """(file, line) of one key of the edge (e.g. 'delay'), else of the edge."""
+        if key is not None and key in self._key_where:
+            return self._key_where[key]
+        return self._where if self._where[0] else default
+
+    def set_key(self, key: str, value, where: tuple) -> EdgeSpec:
+        """A copy with ``key`` replaced, blamed on ``where`` (e.g. ('--set', None))."""
+        edge = self.model_copy(update={key: value})
+        edge._key_where = {**self._key_where, key: where}
+        return edge
 
 
 class GraphSpec(_Strict):

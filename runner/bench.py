@@ -34,7 +34,6 @@ def synthetic_graph(chains: int = 10, length: int = 8):
                 edges.append(EdgeSpec(**{"from": f"{src}.y", "to": f"{nid}.b"}))
             prev = f"{nid}.{'y'}"
     res = Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<synthetic>")
-    res.edge_where = [("<synthetic>", None)] * len(edges)
     return build(res)
 
 

@@ -18,7 +18,6 @@ def block_graph(type_name: str, params: dict | None = None, inputs: dict | None 
         nodes[f"in_{port}"] = NodeSpec(type="constant", lanes=lanes, params={"value": value})
         edges.append(EdgeSpec(**{"from": f"in_{port}.y", "to": f"dut.{port}"}))
     res = Resolved(spec=GraphSpec(dt=dt, nodes=nodes, edges=edges), file="<test>")
-    res.edge_where = [("<test>", None)] * len(edges)
     return build(res)
 
 

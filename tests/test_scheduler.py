@@ -48,7 +48,8 @@ class StopAfter(BoundaryBlock):
 def _graph(nodes, edges, dt=1e-3):
     res = Resolved(spec=GraphSpec(dt=dt, nodes={k: NodeSpec(**v) for k, v in nodes.items()},
                                   edges=[EdgeSpec(**e) for e in edges]), file="<test>")
-    res.edge_where = [("<test>", i + 1) for i in range(len(edges))]
+    for i, e in enumerate(res.spec.edges):
+        e.located(("<test>", i + 1))
     return build(res)
 
 
