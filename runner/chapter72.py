@@ -27,6 +27,7 @@ STUDIES = {"reflex": "reflex_conditions.yaml", "replacement": "fig7_16_replaceme
            "models": "fig7_17_models.yaml"}
 CONDITIONS = ("clean", "noise", "delay", "noise_delay")
 WALKS_SPEED = 0.5   # "still walks": no fall on any seed, at least half the share-0 speed
+REGULAR_SD = 0.010  # "stays regular": sd(T_st) within 10 ms of the share-0 run's
 # the thesis's four models of Table 7.8 as (graph, situation) cells of our grid
 THESIS_CELLS = {"4": ("m4", "60"), "9": ("m9", "60"), "11A": ("m11", "60"),
                 "11B": ("m11", "40")}
@@ -71,24 +72,29 @@ def replacement(rows: list[dict], fig_dir: Path) -> list[str]:
     cells = _cells(rows, "mn", "share")
     lines = ["## Fig. 7.16: each motoneuron replaced alone (clean, seeds 0-4)", "",
              f"\"Still walks\": no fall on any seed and at least {WALKS_SPEED:.0%} of the "
-             "share-0 speed, at this share and every lower one.", "",
-             "| motoneuron | largest share that walks (ours) | thesis | falls by share "
-             "(0 .. 100 %) | mean sd(T_st) at that share (s) |", "|---|---|---|---|---|"]
+             "share-0 speed, at this share and every lower one; \"stays regular\": besides, "
+             f"sd(T_st) within {1e3 * REGULAR_SD:.0f} ms of the share-0 value.", "",
+             "| motoneuron | walks up to (ours) | stays regular up to (ours) | thesis | falls "
+             "by share (0 .. 100 %) | sd(T_st) by share (ms) |", "|---|---|---|---|---|---|"]
     ours = {}
     for mn in ("stance", "swing", "touchdown", "liftoff"):
         shares = sorted({s for (m, s) in cells if m == mn})
         v0 = _mean(cells[(mn, shares[0])], "speed_mps")
-        best = None
+        sd0 = _mean(cells[(mn, shares[0])], "T_st_sd_mean")
+        walks = regular = None
         for s in shares:
             c = cells[(mn, s)]
             if _falls(c) or _mean(c, "speed_mps") < WALKS_SPEED * v0:
                 break
-            best = s
-        ours[mn] = best
+            walks = s
+            unbroken = s == shares[0] or regular == shares[shares.index(s) - 1]
+            if unbroken and _mean(c, "T_st_sd_mean") <= sd0 + REGULAR_SD:
+                regular = s
+        ours[mn] = regular
         falls = " ".join(str(_falls(cells[(mn, s)])) for s in shares)
-        sd = _mean(cells[(mn, best)], "T_st_sd_mean") if best is not None else float("nan")
-        lines.append(f"| {mn} | {_pct(best)} | {FIG_7_16_MAX_SHARE[mn]} % | {falls} | "
-                     f"{_fmt(sd)} |")
+        sds = " ".join(f"{1e3 * _mean(cells[(mn, s)], 'T_st_sd_mean'):.0f}" for s in shares)
+        lines.append(f"| {mn} | {_pct(walks)} | {_pct(regular)} | {FIG_7_16_MAX_SHARE[mn]} % "
+                     f"| {falls} | {sds} |")
     _bars(ours, fig_dir / "fig7_16_max_share.png")
     lines += ["", "![Fig. 7.16](figures/fig7_16_max_share.png)", ""]
     return lines
@@ -107,7 +113,7 @@ def _bars(ours: dict, path: Path) -> None:
     names = list(ours)
     x = np.arange(len(names))
     fig, ax = plt.subplots(figsize=(5, 3))
-    ax.bar(x - 0.2, [100 * (ours[n] or 0) for n in names], 0.4, label="ours")
+    ax.bar(x - 0.2, [100 * (ours[n] or 0) for n in names], 0.4, label="ours (stays regular)")
     ax.bar(x + 0.2, [FIG_7_16_MAX_SHARE[n] for n in names], 0.4, label="thesis")
     ax.set_xticks(x, names)
     ax.set_ylabel("largest CPG share that walks (%)")
