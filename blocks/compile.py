@@ -133,6 +133,25 @@ def cache_dir() -> Path:
     return path
 
 
+def _cached_module(stem: str, source: str, names: dict | None = None):
+    """Generated source as a module file of the cache folder (numba caches machine code per
+    file), imported under its own name with ``names`` as globals."""
+    path = cache_dir() / f"{stem}.py"
+    if not path.exists():
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(source)
+        os.replace(tmp, path)
+    name = f"blocks_{stem}"
+    module = sys.modules.get(name)
+    if module is None:
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        module.__dict__.update(names or {})
+        sys.modules[name] = module  # numba's cache re-imports the module by name
+        spec.loader.exec_module(module)
+    return module
+
+
 @dataclass
 class Compiled:
     step: object            # the step function (a numba dispatcher, or plain Python)
@@ -152,18 +171,7 @@ def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
         return _LOADED[(structure, use_numba)]
     source = generate_source(plan)
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
-    path = cache_dir() / f"step_{digest}.py"
-    if not path.exists():
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(source)
-        os.replace(tmp, path)
-    name = f"blocks_step_{digest}"
-    module = sys.modules.get(name)
-    if module is None:
-        spec = importlib.util.spec_from_file_location(name, path)
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module  # numba's cache re-imports the module by name
-        spec.loader.exec_module(module)
+    module = _cached_module(f"step_{digest}", source)
     if use_numba:
         compiled = Compiled(numba.njit(cache=True, error_model="numpy")(module.step), source,
                             "numba", structure)
@@ -251,22 +259,11 @@ def compile_driver(step, digest: str, loops: list, chunk: int):
                          ).hexdigest()[:16]
     if key in _DRIVERS:
         return _DRIVERS[key]
-    path = cache_dir() / f"drive_{key}.py"
-    if not path.exists():
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(source)
-        os.replace(tmp, path)
-    name = f"blocks_drive_{key}"
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    module.step = step
+    names = {"step": step}
     for b, lp in enumerate(loops):
-        setattr(module, f"read{b}", lp.read)
-        setattr(module, f"write{b}", lp.write)
-        setattr(module, f"check{b}", lp.check)
-        setattr(module, f"external{b}", lp.external)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
+        names.update({f"read{b}": lp.read, f"write{b}": lp.write, f"check{b}": lp.check,
+                      f"external{b}": lp.external})
+    module = _cached_module(f"drive_{key}", source, names)
     driver = numba.njit(cache=True, error_model="numpy")(module.drive)
     _DRIVERS[key] = driver
     return driver
