@@ -25,7 +25,7 @@ from .interpret import InterpretedStep
 from .plan import Plan, make_plan, structure_key
 
 NOISE_CHUNK = 4096
-MAX_TRACE_BYTES = 4 * 2**30   # recorded signals live in memory until the run is written
+MAX_TRACE_BYTES = 2**30   # recorded signals live in memory until the run is written (1 GiB)
 
 
 @dataclass

@@ -62,3 +62,10 @@ def test_a_second_value_does_not_compile(tmp_path):
     assert second["timing"]["step_cache"] in ("hit", "memory")
     assert second["timing"]["loop_cache"] in ("hit", "memory")
     assert second["timing"]["step_compile_s"] < 0.5
+
+
+def test_a_run_too_long_to_record_is_refused_before_it_steps(capsys):
+    code = main(["run", "graphs/reflex.yaml", "--duration", "3600", "--record", "*",
+                 "--out", "/nonexistent-never-created"])
+    err = capsys.readouterr().err
+    assert code == 2 and "GiB" in err and "--record" in err and "Traceback" not in err
