@@ -16,15 +16,9 @@ import numpy as np  # noqa: E402
 from blocks.atomic import write_bytes, write_text  # noqa: E402
 
 from .analysis import LEGS  # noqa: E402
+from .thesis import table_7_2  # noqa: E402
 
-THESIS_A = {  # Table 7.2, experiment A, for the report's side column
-    "T_sw": {"FL": "0.115 ± 0.068", "FR": "0.128 ± 0.056", "HL": "0.117 ± 0.006",
-             "HR": "0.119 ± 0.006"},
-    "T_st": {"FL": "0.344 ± 0.162", "FR": "0.425 ± 0.163", "HL": "0.597 ± 0.023",
-             "HR": "0.596 ± 0.022"},
-    "beta": {"FL": "0.749", "FR": "0.768", "HL": "0.836", "HR": "0.834"},
-    "disp": "0.850", "harm": "0.017", "stab": "0.412", "v": "0.086",
-}
+THESIS_A = table_7_2("A")   # the report's side column: Table 7.2, experiment A
 
 
 def _save(fig, out: Path, name: str) -> list[Path]:
@@ -164,15 +158,15 @@ def table_rows(metrics: dict) -> list[tuple[str, str, str, str]]:
         for leg in LEGS:
             s = legs.get(leg)
             ours = _fmt(s[f"{key}_mean_s"], s[f"{key}_sd_s"]) if s else "n/a"
-            rows.append((label, leg, ours, THESIS_A[key][leg]))
+            rows.append((label, leg, ours, THESIS_A[f"{key} {leg}"]))
     for leg in LEGS:
         s = legs.get(leg)
         rows.append(("β", leg, f"{s['duty_factor']:.3f}" if s else "n/a",
-                     THESIS_A["beta"][leg]))
+                     THESIS_A[f"β {leg}"]))
     for key in ("disp", "harm", "stab"):
         v = metrics.get(key)
         rows.append((key, "", "n/a" if v is None else f"{v:.3f}", THESIS_A[key]))
-    rows.append(("v (m/s)", "", f"{metrics['speed_mps']:.3f}", THESIS_A["v"]))
+    rows.append(("v (m/s)", "", f"{metrics['speed_mps']:.3f}", THESIS_A["speed_mps"]))
     return rows
 
 
