@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/blocks run graphs/reflex.yaml --duration 60 --out $(RUN_DIR) --video
+	$(BIN)/blocks run graphs/reflex.yaml --duration 60 --out $(RUN_DIR) --force --video
 
 test: $(STAMP)
 	$(BIN)/ruff check .
