@@ -175,27 +175,32 @@ def models(rows: list[dict], reflex: list[dict], fig_dir: Path) -> tuple[list[st
 
 
 def _heat(cells, graphs, situations, cond, ref_reward, ref_sd, fig_dir: Path) -> None:
+    """Two panels: reward minus the reflex's, and sd(T_st) over the reflex's (log scale),
+    each cell annotated with its value; colours clipped so the small differences show."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, key, ref, title, scale in (
-            (axes[0], "reward", ref_reward, "reward − reflex", 1.0),
-            (axes[1], "T_st_sd_mean", ref_sd, "sd(T_st) / reflex", None)):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    panels = ((axes[0], "reward", lambda v: v - ref_reward, 0.03, "RdBu", "{:+.3f}",
+               "reward − reflex"),
+              (axes[1], "T_st_sd_mean", lambda v: v / ref_sd if ref_sd else np.nan, None,
+               "RdBu_r", "{:.2f}", "sd(T_st) / reflex (log scale)"))
+    for ax, key, rel, clip, cmap, fmt, title in panels:
         grid = np.full((len(graphs), len(situations)), np.nan)
         for i, g in enumerate(graphs):
             for j, s in enumerate(situations):
                 c = cells.get((cond, g, s), [])
-                v = _mean(c, key)
-                grid[i, j] = (v - ref) if scale else v / ref if ref else np.nan
-                if _falls(c):
-                    ax.text(j, i, "✗", ha="center", va="center", color="r", fontsize=9)
-        cmap = "RdBu" if scale else "RdBu_r"
-        lim = np.nanmax(np.abs(grid - (0 if scale else 1))) if np.isfinite(grid).any() else 1
-        center = 0 if scale else 1
-        im = ax.imshow(grid, aspect="auto", cmap=cmap, vmin=center - lim, vmax=center + lim)
+                grid[i, j] = rel(_mean(c, key)) if c else np.nan
+        shown = np.clip(grid, -clip, clip) if clip else np.log2(np.clip(grid, 0.25, 4.0))
+        im = ax.imshow(shown, aspect="auto", cmap=cmap, vmin=-(clip or 2), vmax=clip or 2)
+        for i in range(len(graphs)):
+            for j in range(len(situations)):
+                c = cells.get((cond, graphs[i], situations[j]), [])
+                if np.isfinite(grid[i, j]):
+                    ax.text(j, i, fmt.format(grid[i, j]) + (" ✗" if _falls(c) else ""),
+                            ha="center", va="center", fontsize=6.5)
         ax.set_xticks(range(len(situations)), situations)
         ax.set_yticks(range(len(graphs)), graphs)
         ax.set_xlabel("situation (CPG share %)")
