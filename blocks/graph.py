@@ -454,10 +454,32 @@ def build(res: Resolved) -> Graph:
     digraph, order = _order(nodes, edges, res, out)
     if out.problems:
         raise GraphError(out.problems)
+    unused = [name for name in g.constants if name not in out.used_constants]
     warnings = [Problem(*res.const_where.get(name, (res.file, None)),
                         f"constant {show(name)} is not used", warning=True)
-                for name in g.constants if name not in out.used_constants]
+                for name in unused if not _used_by_siblings(
+                    res.const_where.get(name, (res.file, None))[0], name)]
     return Graph(dt, nodes, edges, order, res, digraph, warnings)
+
+
+MAX_SIBLINGS = 200   # graph files scanned for a base's constants
+
+
+def _used_by_siblings(file: str, name: str) -> bool:
+    """Whether a graph file beside ``file`` (same folder or below) uses '$name': a base file
+    defines constants for the graphs that extend it, which is not worth a warning."""
+    folder = Path(file).parent if file and Path(file).is_file() else None
+    if folder is None:
+        return False
+    for i, other in enumerate(sorted(folder.rglob("*.yaml"))):
+        if i >= MAX_SIBLINGS:
+            break
+        try:
+            if f"${name}" in other.read_text(errors="replace")[:1_000_000]:
+                return True
+        except OSError:
+            continue
+    return False
 
 
 def _check_inputs(nodes: dict[str, NodeInst], edges: list[EdgeInst], attempted: set,
