@@ -53,6 +53,18 @@ class Port:
     inhibitory: bool = False    # a synapse whose edges inhibit (drawn dashed in diagrams)
 
 
+@dataclass(frozen=True)
+class Table:
+    """A table-valued state: ``length`` slots (a number, or the name of an integer parameter),
+    each starting at ``init`` (a number, or a parameter's name). Kernels read ``name[i]``;
+    the update kernel may also assign ``name[i] = ...``, which writes the slot in place (the
+    block's own outputs were computed before its update, so no other block sees the change
+    within the step)."""
+
+    length: int | str
+    init: float | str = 0.0
+
+
 class NoParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -80,6 +92,15 @@ class Block:
     def feedthrough(cls) -> list[str]:
         """Inputs that outputs depend on within the same step."""
         return [a for a in cls.kernel_args("output") if a in cls.inputs]
+
+    @classmethod
+    def scalar_states(cls) -> list[str]:
+        """The states ``update`` returns, in order (table states are written in place)."""
+        return [k for k, v in cls.state.items() if not isinstance(v, Table)]
+
+    @classmethod
+    def table_states(cls) -> list[str]:
+        return [k for k, v in cls.state.items() if isinstance(v, Table)]
 
     @classmethod
     def is_boundary(cls) -> bool:
@@ -204,7 +225,14 @@ def _kernel_problems(cls: type[Block]) -> list[Problem]:
         problems.append(Problem(file, line, f"{where} has state but no update()"))
     if cls.outputs and cls.output is None:
         problems.append(Problem(file, line, f"{where} has outputs but no output()"))
-    for which, n_results in (("output", len(cls.outputs)), ("update", len(cls.state))):
+    for name, spec in cls.state.items():
+        if isinstance(spec, Table) and isinstance(spec.length, str) and \
+                spec.length not in fields:
+            problems.append(Problem(file, line, f"{where}: table state '{name}' takes its "
+                                                f"length from '{spec.length}', which is not a "
+                                                "parameter"))
+    for which, n_results in (("output", len(cls.outputs)),
+                             ("update", len(cls.scalar_states()))):
         fn = getattr(cls, which)
         if fn is None:
             continue
@@ -219,7 +247,8 @@ def _kernel_problems(cls: type[Block]) -> list[Problem]:
                 problems.append(Problem(*_origin_of(fn, file, line),
                                         f"{where}.{which} argument '{arg}' {why}"))
         try:
-            check_kernel(fn, which, max(n_results, 1), tables & set(cls.kernel_args(which)))
+            check_kernel(fn, which, max(n_results, 1), tables & set(cls.kernel_args(which)),
+                         set(cls.table_states()) & set(cls.kernel_args(which)))
         except KernelError as exc:
             problems.append(Problem(exc.file or file, exc.line or line,
                                     f"{where}: kernel {exc.message}"))

@@ -98,10 +98,14 @@ def generate_source(plan: Plan) -> str:
 
     def call_lines(call, targets: list[str]) -> list[str]:
         args = {k: render(k, a, call.node, call.lane) for k, a in call.args.items()
-                if a.kind != "table"}
+                if a.kind not in ("table", "state_table")}
         tables = {k: a.index for k, a in call.args.items() if a.kind == "table"}
+        state_tables = {k: a.index for k, a in call.args.items() if a.kind == "state_table"}
         fn = plan.kernel(call)
-        return inline(fn, args, targets, names.prefix(call.which, call.node, call.lane), tables)
+        prefix = names.prefix(call.which, call.node, call.lane)
+        # an update with table states only still returns a value: it is discarded
+        return inline(fn, args, targets or [f"{prefix}ret"], prefix, tables, state_tables,
+                      writable=call.which == "update")
 
     for b, idx, ref in plan.boundary_reads:
         body.append(f"{names.signal(ref)} = B{b}o[{idx}]")

@@ -39,6 +39,8 @@ class InterpretedStep:
                 args[name] = P[arg.index]
             elif kind == "table":
                 args[name] = P[arg.index:arg.index + arg.length]
+            elif kind == "state_table":   # a view: the update kernel writes S in place
+                args[name] = S[arg.index:arg.index + arg.length]
             elif kind == "dt":
                 args[name] = self.dt
             elif kind == "t":
@@ -46,6 +48,8 @@ class InterpretedStep:
             else:  # randn
                 args[name] = W[wrow, arg.index]
         res = self.plan.kernel(call)(**args)
+        if not call.targets:        # table states only: the returned value is discarded
+            return ()
         return res if len(call.targets) > 1 else (res,)
 
     def __call__(self, n, t, S, P, W, wrow, REC, rrow, *buffers):

@@ -95,19 +95,22 @@ def parse_kernel(fn) -> ast.FunctionDef:
 
 
 class _Rename(ast.NodeTransformer):
-    def __init__(self, args: dict[str, ast.expr], tables: dict[str, int], local_names: set[str],
-                 prefix: str, src: _Source, module_globals: dict):
+    def __init__(self, args: dict[str, ast.expr], tables: dict[str, tuple[str, int, bool]],
+                 local_names: set[str], prefix: str, src: _Source, module_globals: dict):
         self.args, self.tables, self.local_names = args, tables, local_names
         self.prefix, self.src, self.module_globals = prefix, src, module_globals
 
     def visit_Subscript(self, node: ast.Subscript):
         if isinstance(node.value, ast.Name) and node.value.id in self.tables:
+            array, base, writable = self.tables[node.value.id]
+            if isinstance(node.ctx, ast.Store) and not writable:
+                raise self.src.error(node, f"assigns to '{node.value.id}[...]': only the update "
+                                           "kernel may write its own table states")
             index = self.visit(node.slice)
-            base = ast.Constant(self.tables[node.value.id])
-            return ast.copy_location(ast.Subscript(ast.Name("P", ast.Load()),
-                                                   ast.BinOp(base, ast.Add(), index), node.ctx),
-                                     node)
-        raise self.src.error(node, "indexes something that is not a table parameter")
+            return ast.copy_location(ast.Subscript(ast.Name(array, ast.Load()),
+                                                   ast.BinOp(ast.Constant(base), ast.Add(),
+                                                             index), node.ctx), node)
+        raise self.src.error(node, "indexes something that is not a table parameter or state")
 
     def visit_Call(self, node: ast.Call):
         func = node.func
@@ -159,17 +162,22 @@ class _Rename(ast.NodeTransformer):
 
 
 def inline(fn, args: dict[str, str], targets: list[str], prefix: str,
-           tables: dict[str, int] | None = None) -> list[str]:
+           tables: dict[str, int] | None = None,
+           state_tables: dict[str, int] | None = None, writable: bool = False) -> list[str]:
     """Source lines computing ``targets`` from ``fn`` with its arguments replaced by ``args``.
 
-    ``tables`` maps a table parameter to its first slot in ``P``: ``tab[i]`` -> ``P[b + i]``.
+    ``tables`` maps a table parameter to its first slot in ``P`` (``tab[i]`` -> ``P[b + i]``),
+    ``state_tables`` a table state to its first slot in ``S``; ``writable``: the kernel may
+    assign to its table states (the update kernel).
     """
     func = parse_kernel(fn)
     src = _Source(fn)
     arg_exprs = {name: ast.parse(expr, mode="eval").body for name, expr in args.items()}
     local_names = {n.id for stmt in func.body for n in ast.walk(stmt)
                    if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
-    renamer = _Rename(arg_exprs, tables or {}, local_names, prefix, src, fn.__globals__)
+    all_tables = {k: ("P", b, False) for k, b in (tables or {}).items()}
+    all_tables.update({k: ("S", b, writable) for k, b in (state_tables or {}).items()})
+    renamer = _Rename(arg_exprs, all_tables, local_names, prefix, src, fn.__globals__)
     lines = [ast.unparse(renamer.visit(copy.deepcopy(stmt))) for stmt in func.body[:-1]]
     ret = func.body[-1]
     value = renamer.visit(copy.deepcopy(ret.value))
@@ -185,8 +193,11 @@ def inline(fn, args: dict[str, str], targets: list[str], prefix: str,
     return lines
 
 
-def check_kernel(fn, which: str, n_results: int, tables: set[str]) -> None:
+def check_kernel(fn, which: str, n_results: int, tables: set[str],
+                 state_tables: set[str] = frozenset()) -> None:
     """Inline ``fn`` with placeholder arguments; raises KernelError, located, on any defect."""
-    names = [a for a in inspect.signature(fn).parameters if a not in tables]
+    names = [a for a in inspect.signature(fn).parameters
+             if a not in tables and a not in state_tables]
     inline(fn, {a: f"a{i}" for i, a in enumerate(names)}, [f"r{i}" for i in range(n_results)],
-           f"{which}_", {t: 0 for t in tables})
+           f"{which}_", {t: 0 for t in tables}, {t: 0 for t in state_tables},
+           writable=which == "update")

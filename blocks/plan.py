@@ -2,7 +2,8 @@
 
 Both backends only render what is decided here.
 
-* ``S`` (float64) holds every block state and every delay line. A delay line of k steps on an
+* ``S`` (float64) holds every block state (a table state: contiguous slots) and every
+  delay line. A delay line of k steps on an
   edge is a ring of k slots per destination lane: at step n the consumer reads slot n % k
   (written at step n - k) and the source's current value is written back to the same slot at
   the end of the step. Until it fills, it reads the edge's ``init``.
@@ -27,7 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .block import Block, Port
+from .block import Block, Port, Table
 from .graph import EdgeInst, Graph
 
 Ref = tuple[str, str, int]  # node, port, lane
@@ -62,6 +63,7 @@ class Arg:
     """Where one kernel argument comes from.
 
     kind: 'input' (``terms`` summed, or ``default`` when unwired), 'state' (S[index]),
+    'state_table' (S[index:index + length], written in place by the update kernel),
     'param' (P[index]), 'table' (P[index:index + length]), 'dt', 't', 'randn' (W column).
     """
 
@@ -101,6 +103,7 @@ class Plan:
     boundary_writes: list[tuple[int, int, Arg]] = field(default_factory=list)  # b, index, arg
     record: list[tuple[str, str]] = field(default_factory=list)  # recorded node.port
     record_col: dict[Ref, int] = field(default_factory=dict)
+    table_length: dict[Ref, int] = field(default_factory=dict)  # table state -> slots
     _ring_base: dict[tuple[int, int], int] = field(default_factory=dict)  # (edge, lane) -> S
     _rings_of: dict[int, list] = field(default_factory=dict)   # edge position -> its rings
 
@@ -153,8 +156,12 @@ class Plan:
         S = np.array(self.state_init, dtype=np.float64)
         for (nid, sname, lane), idx in self.state_index.items():
             init = graph.nodes[nid].cls.state[sname]
+            length = self.table_length.get((nid, sname, lane), 1)
+            if isinstance(init, Table):
+                init = init.init
             if isinstance(init, str):
-                S[idx] = float(getattr(graph.nodes[nid].params[lane], init))
+                init = float(getattr(graph.nodes[nid].params[lane], init))
+            S[idx:idx + length] = float(init)
         for pos, e in enumerate(graph.edges):
             for base, steps, _lane, _src in self._rings_of.get(pos, ()):
                 S[base:base + steps] = e.init
@@ -190,6 +197,9 @@ def _bind(plan: Plan, into: dict, nid: str, which: str, lane: int) -> dict[str, 
     for name in cls.kernel_args(which):
         if name in cls.inputs:
             args[name] = _input_arg(plan, into, nid, name, lane)
+        elif name in cls.state and isinstance(cls.state[name], Table):
+            args[name] = Arg("state_table", plan.state_index[(nid, name, lane)],
+                             plan.table_length[(nid, name, lane)])
         elif name in cls.state:
             args[name] = Arg("state", plan.state_index[(nid, name, lane)])
         elif name in ("dt", "t"):
@@ -208,10 +218,15 @@ def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -
     for nid in fused:
         node = graph.nodes[nid]
         cls: type[Block] = node.cls
-        for sname in cls.state:
+        for sname, spec in cls.state.items():
             for lane in range(node.lanes):
                 plan.state_index[(nid, sname, lane)] = len(plan.state_init)
-                plan.state_init.append(0.0)   # filled by state_vector
+                length = 1
+                if isinstance(spec, Table):
+                    length = spec.length if isinstance(spec.length, int) else \
+                        int(getattr(node.params[lane], spec.length))
+                    plan.table_length[(nid, sname, lane)] = length
+                plan.state_init.extend([0.0] * length)   # filled by state_vector
         needs_noise = "randn" in cls.kernel_args("output") + cls.kernel_args("update")
         for lane in range(node.lanes if needs_noise else 0):
             plan.noise_col[(nid, lane)] = len(plan.noise_col)
@@ -247,7 +262,7 @@ def make_plan(graph: Graph, record_patterns: list[str] | tuple[str, ...] = ()) -
         if cls.update is None:
             continue
         for lane in range(graph.nodes[nid].lanes):
-            targets = tuple(plan.state_index[(nid, s, lane)] for s in cls.state)
+            targets = tuple(plan.state_index[(nid, s, lane)] for s in cls.scalar_states())
             plan.updates.append(Call(nid, lane, "update", _bind(plan, into, nid, "update", lane),
                                      targets))
     for b, nid in enumerate(boundary):

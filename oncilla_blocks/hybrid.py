@@ -9,7 +9,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from blocks import Block, Port, register
+from blocks import Block, Port, Table, register
 
 TWO_PI = 2.0 * math.pi
 MOTONEURONS = ("stance", "swing", "touchdown", "liftoff")
@@ -205,6 +205,53 @@ class Predictor(Block):
     def output(phase, stance, swing, touchdown, liftoff, bins):
         i = int(phase / TWO_PI * bins) % int(bins)
         return stance[i], swing[i], touchdown[i], liftoff[i]
+
+
+@register
+class AdaptivePredictor(Block):
+    """Motoneuron predictor learned while walking (beyond the thesis; the online form of
+    eq. 5.17): each lane keeps a phase-binned map of the four reflex motoneurons it predicts
+    (they are computed every step, whatever the CPG share) and a confidence per bin.
+
+    Each step, with bin i = floor(phase / 2 pi x bins) and r = rate x learn:
+    map_j[i] <- map_j[i] + r (Psi_j - map_j[i]) for the four motoneurons j, and
+    conf[i] <- conf[i] + r (1 - conf[i]). A bin visited k times with a constant target Psi
+    holds Psi (1 - (1 - r)^k) (from a blank map) and confidence 1 - (1 - r)^k; learn = 0
+    leaves the map as it is. Outputs: the map at the current bin and its confidence.
+    """
+
+    type_name = "cpg.adaptive_predictor"
+    kind = "cpg"
+
+    class Params(_P):
+        bins: int = Field(32, ge=2, le=256, description="phase bins per cycle")
+        rate: float = Field(0.02, ge=0.0, le=1.0,
+                            description="learning rate per step spent in a bin")
+        learn: float = Field(1.0, ge=0.0, le=1.0, description="1 learns, 0 freezes the map")
+
+    inputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
+              **{name: ACTIVITY for name in MOTONEURONS}}
+    outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY}
+    state = {"visits": 0.0, "map_stance": Table("bins"), "map_swing": Table("bins"),
+             "map_touchdown": Table("bins"), "map_liftoff": Table("bins"),
+             "conf": Table("bins")}
+
+    @staticmethod
+    def output(phase, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins):
+        i = int(phase / TWO_PI * bins) % int(bins)
+        return map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i]
+
+    @staticmethod
+    def update(visits, phase, stance, swing, touchdown, liftoff, map_stance, map_swing,
+               map_touchdown, map_liftoff, conf, bins, rate, learn):
+        i = int(phase / TWO_PI * bins) % int(bins)
+        r = rate * learn
+        map_stance[i] = map_stance[i] + r * (stance - map_stance[i])
+        map_swing[i] = map_swing[i] + r * (swing - map_swing[i])
+        map_touchdown[i] = map_touchdown[i] + r * (touchdown - map_touchdown[i])
+        map_liftoff[i] = map_liftoff[i] + r * (liftoff - map_liftoff[i])
+        conf[i] = conf[i] + r * (1.0 - conf[i])
+        return visits + learn
 
 
 @register

@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from helpers import run_block
+from blocks import Simulator
+from helpers import block_graph, run_block
 from oncilla_blocks.cpg_analysis import bin_by_phase, correlation, cpg_periods, learn
 from oncilla_blocks.hybrid import MOTONEURONS, PhaseOscillator
 
@@ -128,3 +129,48 @@ def test_predictor_file_errors_are_located(tmp_path, graph_file):
                        "edges": [{"from": "p.y", "to": "pred.phase"}]})
     with pytest.raises(GraphError, match="not a predictor file"):
         load(path)
+
+
+# -- the adaptive predictor: a map learned while walking (table state) ----------------------
+def _adaptive(steps: int, phase: float, targets: dict, rate: float, learn: float = 1.0,
+              mode: str = "compiled"):
+    inputs = {"phase": phase, **targets}
+    return run_block("cpg.adaptive_predictor",
+                     {"bins": 8, "rate": rate, "learn": learn}, inputs, steps=steps,
+                     mode=mode)
+
+
+def test_adaptive_predictor_converges_at_the_rate_its_learning_rate_implies():
+    targets = {"stance": 0.8, "swing": 0.1, "touchdown": 0.5, "liftoff": 0.3}
+    rate, steps = 0.05, 60
+    out = _adaptive(steps, 1.0, targets, rate)
+    # output at step k reads the map before that step's update: target (1 - (1 - r)^k)
+    k = np.arange(steps)
+    for name, target in targets.items():
+        np.testing.assert_allclose(out[name], target * (1 - (1 - rate) ** k), rtol=1e-12,
+                                   atol=1e-15, err_msg=name)
+    np.testing.assert_allclose(out["confidence"], 1 - (1 - rate) ** k, rtol=1e-12, atol=1e-15)
+
+
+def test_adaptive_predictor_learns_each_bin_apart_and_not_when_learning_is_off():
+    targets = {"stance": 1.0, "swing": 0.0, "touchdown": 0.0, "liftoff": 0.0}
+    off = _adaptive(50, 1.0, targets, 0.1, learn=0.0)
+    assert np.all(off["stance"] == 0.0) and np.all(off["confidence"] == 0.0)
+    # a phase in another bin never sees what bin 1 learned
+    graph = block_graph("cpg.adaptive_predictor", {"bins": 8, "rate": 0.1},
+                        {"phase": 1.0, **targets})
+    sim = Simulator(graph, record=["dut.*"])
+    sim.run(0.02)
+    S = sim.S
+    base = sim.plan.state_index[("dut", "map_stance", 0)]
+    learned = S[base:base + 8]
+    assert learned[int(1.0 / (2 * np.pi) * 8)] > 0.8
+    assert np.count_nonzero(learned) == 1
+
+
+def test_adaptive_predictor_modes_agree_bit_for_bit():
+    targets = {"stance": 0.7, "swing": 0.2, "touchdown": 0.4, "liftoff": 0.9}
+    a = _adaptive(30, 4.0, targets, 0.07)
+    b = _adaptive(30, 4.0, targets, 0.07, mode="interpreted")
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
