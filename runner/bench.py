@@ -160,8 +160,34 @@ def _bench_graph(path: str, steps: int) -> None:
           "repeats)")
 
 
+def _bench_sweep(study: str, repeats: int) -> None:
+    """Jobs per second of a study on 1 worker and on 2, alternated ``repeats`` times (this
+    machine's speed drifts over minutes, so the ratio of medians of interleaved runs is quoted,
+    as for the step benches)."""
+    import tempfile
+
+    from .sweep import sweep
+
+    rates: dict[int, list[float]] = {1: [], 2: []}
+    with tempfile.TemporaryDirectory(prefix="blocks-bench-sweep-") as tmp:
+        for r in range(repeats):
+            for workers in ((1, 2) if r % 2 == 0 else (2, 1)):
+                start = time.perf_counter()
+                _, rows = sweep(study, out=f"{tmp}/{r}_{workers}", workers=workers,
+                                progress=False)
+                rates[workers].append(len(rows) / (time.perf_counter() - start))
+                print(f"  repeat {r + 1}, {workers} worker(s): {rates[workers][-1]:.3f} jobs/s",
+                      flush=True)
+    one, two = float(np.median(rates[1])), float(np.median(rates[2]))
+    print(f"{study}: 1 worker {one:.3f} jobs/s, 2 workers {two:.3f} jobs/s: {two / one:.2f}x "
+          f"(medians of {repeats} interleaved repeats)")
+
+
 def bench(args) -> int:
     steps = args.steps
+    if getattr(args, "sweep", None):
+        _bench_sweep(args.sweep, args.repeats)
+        return 0
     if args.plant:
         import mujoco
 

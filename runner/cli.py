@@ -448,6 +448,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("graph", nargs="?")
     s.add_argument("--plant", action="store_true", help="the raw plant alone")
     s.add_argument("--steps", type=_ranged(int, 1, MAX_STEPS_BENCH), default=20000)
+    s.add_argument("--sweep", metavar="STUDY",
+                   help="a study's throughput: 1 worker against 2, interleaved repeats")
+    s.add_argument("--repeats", type=_ranged(int, 1, 20), default=3)
     s.set_defaults(fn=_cmd_bench)
 
     for name, fn, text in (("sweep", _cmd_sweep, "run every job of a study file into one table"),
