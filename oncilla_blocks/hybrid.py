@@ -208,6 +208,56 @@ class Predictor(Block):
 
 
 @register
+class AdaptivePhase(Block):
+    """Load-entrained phase oscillator whose rhythm follows the step cycle (beyond the thesis):
+    eq. 5.15, phi' = omega - sigma GRF cos(phi), with omega and sigma estimated while walking.
+
+    A stance onset is GRF crossing ``threshold`` upwards. At each onset after the first, with
+    the step period T since the last onset (0.2 .. 3 s), omega <- omega + gain (margin 2 pi / T
+    - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
+    (1 - gain) per cycle. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
+    of GRF in stance, rate ``load_rate`` per step), as `blocks learn-predictor` sets it from a
+    passive run. No passive run or predictor file is needed.
+    """
+
+    type_name = "cpg.adaptive_phase"
+    kind = "cpg"
+
+    class Params(_P):
+        omega0: float = Field(2.0 * math.pi, gt=0.0, description="start rate [rad/s]")
+        margin: float = Field(1.1, gt=0.0, le=3.0, description="omega = margin 2 pi / T")
+        gain: float = Field(0.3, ge=0.0, le=1.0, description="omega's step per cycle")
+        ratio: float = Field(0.95, ge=0.0, le=2.0, description="sigma = ratio omega / load")
+        threshold: float = Field(1.0, ge=0.0, description="stance onset: GRF above this [N]")
+        load0: float = Field(10.0, gt=0.0, description="start mean stance GRF [N]")
+        load_rate: float = Field(0.002, ge=0.0, le=1.0, description="load filter per step")
+        start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
+
+    inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}
+    outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
+               "omega": Port(unit="rad/s", range=(0.0, 30.0), private=True)}
+    state = {"phi": 0.0, "w": "omega0", "t_last": -1.0, "above": 0.0, "load": "load0"}
+
+    @staticmethod
+    def output(phi, w):
+        return phi, w
+
+    @staticmethod
+    def update(phi, w, t_last, above, load, grf, margin, gain, ratio, threshold, load_rate,
+               start, t, dt):
+        on = 1.0 if grf > threshold else 0.0
+        onset = on * (1.0 - above)
+        period = t - t_last
+        valid = onset * (t_last >= 0.0) * (period > 0.2) * (period < 3.0)
+        w_next = w + valid * gain * (margin * TWO_PI / max(period, 1e-3) - w)
+        sigma = ratio * w / max(load, 1e-3)
+        rate = (w - sigma * grf * math.cos(phi)) * (t >= start)
+        nxt = phi + dt * rate
+        return (nxt - TWO_PI * math.floor(nxt / TWO_PI), w_next,
+                t_last + onset * (t - t_last), on, load + on * load_rate * (grf - load))
+
+
+@register
 class AdaptivePredictor(Block):
     """Motoneuron predictor learned while walking (beyond the thesis; the online form of
     eq. 5.17): each lane keeps a phase-binned map of the four reflex motoneurons it predicts
@@ -257,7 +307,8 @@ class AdaptivePredictor(Block):
 @register
 class Blend(Block):
     """Blend of eq. 5.14: Psi = (1 - v) Psi_RC + v Psi_CPG, with CPG share v = 1 - phi_j;
-    pure reflex before ``start``."""
+    pure reflex before ``start``. An optional ``confidence`` input (default 1) scales v, so a
+    map still being learned hands over gradually."""
 
     type_name = "cpg.blend"
     kind = "blend"
@@ -266,10 +317,12 @@ class Blend(Block):
         share: float = Field(0.0, ge=0.0, le=1.0, description="CPG share v of this motoneuron")
         start: float = Field(6.0, ge=0.0, description="time the CPG starts to drive [s]")
 
-    inputs = {"reflex": ACTIVITY, "cpg": ACTIVITY}
+    inputs = {"reflex": ACTIVITY, "cpg": ACTIVITY,
+              "confidence": Port(unit="1", range=(0.0, 1.0), default=1.0,
+                                 doc="scales the share (an adaptive map's confidence)")}
     outputs = {"psi": ACTIVITY}
 
     @staticmethod
-    def output(reflex, cpg, share, start, t):
-        v = share * (t >= start)
+    def output(reflex, cpg, confidence, share, start, t):
+        v = share * confidence * (t >= start)
         return (1.0 - v) * reflex + v * cpg

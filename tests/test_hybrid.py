@@ -174,3 +174,33 @@ def test_adaptive_predictor_modes_agree_bit_for_bit():
     b = _adaptive(30, 4.0, targets, 0.07, mode="interpreted")
     for key in a:
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain():
+    """A periodic load of period T: omega goes to margin 2 pi / T by (1 - gain) per cycle."""
+    from blocks.loader import Resolved
+    from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
+
+    period, gain, margin, w0 = 0.8, 0.3, 1.1, 2 * math.pi
+    nodes = {"load": NodeSpec(type="sine", params={"amplitude": 10.0,
+                                                   "frequency": 1.0 / period}),
+             "dut": NodeSpec(type="cpg.adaptive_phase",
+                             params={"gain": gain, "margin": margin, "omega0": w0})}
+    edges = [EdgeSpec(**{"from": "load.y", "to": "dut.grf"})]
+    from blocks import build
+
+    graph = build(Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<test>"))
+    for mode in ("compiled", "interpreted"):
+        omega = Simulator(graph, mode=mode, record=["dut.omega"]).run(8.0).traces["dut.omega"]
+        values = [omega[0]] + [b for a, b in zip(omega[:-1], omega[1:], strict=True) if b != a]
+        target = margin * TWO_PI / period
+        k = np.arange(len(values))
+        assert len(values) >= 8, mode
+        np.testing.assert_allclose(values, target + (w0 - target) * (1 - gain) ** k,
+                                   rtol=1e-6, err_msg=mode)
+
+
+def test_blend_confidence_scales_the_share():
+    out = run_block("cpg.blend", {"share": 0.6, "start": 0.0},
+                    {"reflex": 1.0, "cpg": 0.0, "confidence": 0.5})
+    assert out["psi"][0] == pytest.approx(1.0 - 0.6 * 0.5)
