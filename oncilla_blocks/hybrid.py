@@ -212,7 +212,8 @@ class AdaptivePhase(Block):
     """Load-entrained phase oscillator whose rhythm follows the step cycle (beyond the thesis):
     eq. 5.15, phi' = omega - sigma GRF cos(phi), with omega and sigma estimated while walking.
 
-    A stance onset is GRF crossing ``threshold`` upwards. At each onset after the first, with
+    A stance onset is GRF crossing ``threshold`` upwards after it fell below ``release``
+    (hysteresis, so sensor noise is not counted as steps). At each onset after the first, with
     the step period T since the last onset (0.2 .. 3 s), omega <- omega + gain (margin 2 pi / T
     - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
     (1 - gain) per cycle. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
@@ -228,7 +229,9 @@ class AdaptivePhase(Block):
         margin: float = Field(1.1, gt=0.0, le=3.0, description="omega = margin 2 pi / T")
         gain: float = Field(0.3, ge=0.0, le=1.0, description="omega's step per cycle")
         ratio: float = Field(0.95, ge=0.0, le=2.0, description="sigma = ratio omega / load")
-        threshold: float = Field(1.0, ge=0.0, description="stance onset: GRF above this [N]")
+        # hysteresis: sensor noise (5 % is 1.5 N) must not count as steps
+        threshold: float = Field(6.0, ge=0.0, description="stance onset: GRF above this [N]")
+        release: float = Field(2.0, ge=0.0, description="stance ends: GRF below this [N]")
         load0: float = Field(10.0, gt=0.0, description="start mean stance GRF [N]")
         load_rate: float = Field(0.002, ge=0.0, le=1.0, description="load filter per step")
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
@@ -243,9 +246,9 @@ class AdaptivePhase(Block):
         return phi, w
 
     @staticmethod
-    def update(phi, w, t_last, above, load, grf, margin, gain, ratio, threshold, load_rate,
-               start, t, dt):
-        on = 1.0 if grf > threshold else 0.0
+    def update(phi, w, t_last, above, load, grf, margin, gain, ratio, threshold, release,
+               load_rate, start, t, dt):
+        on = 1.0 if grf > threshold else (0.0 if grf < release else above)
         onset = on * (1.0 - above)
         period = t - t_last
         valid = onset * (t_last >= 0.0) * (period > 0.2) * (period < 3.0)

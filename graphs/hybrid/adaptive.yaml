@@ -3,6 +3,10 @@
 # sigma the stance load (cpg.adaptive_phase); the predictor learns the four reflex
 # motoneurons per phase bin as the robot walks (cpg.adaptive_predictor), and each blend
 # hands over as the map's confidence grows.
+# Status (blocks sweep studies/adaptive.yaml, seeds 0-9, sd(T_st) over 20-60 s): clean 2.4 ms
+# (reflex 0.4), but under noise and delay the estimated omega runs away (~27 rad/s against
+# ~12) and the gait breaks down (noise: 289 ms, 37 % slower, no fall). A first version, not
+# yet a controller to use; see docs/RESULTS.md.
 extends: model11.yaml
 description: hybrid model 11, adaptive rhythm and online-learned map
 nodes:
