@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy import ndimage
 
-LEGS = ("FL", "FR", "HL", "HR")
+LEGS = ("FL", "FR", "HL", "HR")   # the legs, in lane order: the one owner of this list
 
 
 class AnalysisError(ValueError):

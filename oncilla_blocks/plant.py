@@ -26,10 +26,10 @@ from pydantic import Field
 from blocks import BoundaryBlock, Port, register
 from blocks.block import LoopIO
 
+from .analysis import LEGS
 from .runfolder import PROFILE
 from .terrain import TerrainParams, build_spec
 
-LEGS = ("FL", "FR", "HL", "HR")
 DEG = 180.0 / math.pi
 
 # Nominal ranges are the operating ranges of a walk, and "5 % noise" is 5 % of these widths:

@@ -17,13 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from blocks.atomic import write_json, write_text
+from oncilla_blocks.analysis import LEGS
 
 from .analyze import analyze_run
 from .run import RunOptions, execute
 
 REFLEX = "graphs/reflex.yaml"
 NOLOAD = "graphs/reflex_noload.yaml"
-LEGS = ("FL", "FR", "HL", "HR")
 
 
 @dataclass
