@@ -350,7 +350,8 @@ def load_plugins(specs: list[str] | tuple[str, ...] = ()) -> list[str]:
 
 
 def _interrupted(exc: BaseException) -> bool:
-    """Whether a KeyboardInterrupt is anywhere in the exception's chain."""
+    """Whether a KeyboardInterrupt is anywhere in the exception's chain (runner/cli.py keeps
+    its own copy: it must not import this package while a signal is handled)."""
     seen = set()
     while exc is not None and id(exc) not in seen:
         if isinstance(exc, KeyboardInterrupt):

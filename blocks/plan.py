@@ -113,20 +113,6 @@ class Plan:
     def kernel(self, call: Call):
         return getattr(self.node(call.node).cls, call.which)
 
-    def out_port_names(self, nid: str) -> dict[str, slice]:
-        return self.out_layout[nid]
-
-    def describe_input(self, nid: str, index: int) -> str:
-        """'hip_cmd[FL]' for a boundary input buffer index (for messages)."""
-        node = self.node(nid)
-        for name, sl in self.in_layout[nid].items():
-            if sl.start <= index < sl.stop:
-                lane = index - sl.start
-                port = node.cls.inputs[name]
-                labels = node.labels if port.lanes is None else None
-                return f"{name}[{labels[lane] if labels else lane}]"
-        return f"input {index}"
-
     @property
     def n_noise(self) -> int:
         return len(self.noise_col)

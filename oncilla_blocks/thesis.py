@@ -42,12 +42,16 @@ def table_7_2(experiment: str) -> dict[str, str]:
     """One experiment's column of Table 7.2, keyed like `blocks compare` rows."""
     if experiment not in _COLUMNS:
         raise KeyError(f"Table 7.2 has experiments {', '.join(_COLUMNS)}, not '{experiment}'")
-    j = _COLUMNS.index(experiment)
+    return _column(_T72, _T72_SCALARS, _COLUMNS.index(experiment))
+
+
+def _column(per_leg_rows: dict, scalars: dict, j: int) -> dict[str, str]:
+    """Column j of a thesis table: per-leg rows as 'KEY LEG', then the scalar rows."""
     out = {}
-    for key, per_leg in _T72.items():
+    for key, per_leg in per_leg_rows.items():
         for leg, row in zip(LEGS, per_leg, strict=True):
             out[f"{key} {leg}"] = row[j]
-    out.update({k: v[j] for k, v in _T72_SCALARS.items()})
+    out.update({k: v[j] for k, v in scalars.items()})
     return out
 
 
@@ -88,13 +92,7 @@ def table_7_9(column: str) -> dict[str, str]:
         raise KeyError(f"Table 7.9 has columns {', '.join(_T79_COLUMNS)}, not '{column}'")
     if column == "reflex":
         return table_7_2("A") | {"reward": _T79_REFLEX_REWARD}
-    j = _T79_COLUMNS.index(column) - 1
-    out = {}
-    for key, per_leg in _T79_HYBRID.items():
-        for leg, row in zip(LEGS, per_leg, strict=True):
-            out[f"{key} {leg}"] = row[j]
-    out.update({k: v[j] for k, v in _T79_HYBRID_SCALARS.items()})
-    return out
+    return _column(_T79_HYBRID, _T79_HYBRID_SCALARS, _T79_COLUMNS.index(column) - 1)
 
 
 # Section 7.2: Fig. 7.16's largest CPG share per motoneuron that still walks (%), Table 7.8's

@@ -159,6 +159,8 @@ def ensure(path: str | Path) -> Path:
 
 
 def _write_atomic(path: Path, data: bytes) -> None:
+    # blocks.atomic.write_bytes, in the standard library only: this runs while a signal is
+    # handled, when importing the package (numpy, numba) may be what was interrupted
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     with open(tmp, "wb") as fh:
         fh.write(data)

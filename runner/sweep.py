@@ -20,7 +20,7 @@ import math
 import os
 import time
 import traceback
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +30,6 @@ from .study import Job, Study, load_study
 
 JOURNAL = "results.jsonl"
 TABLE = "results.parquet"
-CSV = "results.csv"
 
 # -- the worker side -------------------------------------------------------------------------
 _RESOLVED: dict[tuple, Any] = {}     # (graph, noise, delay, terrain) -> resolved spec
@@ -89,7 +88,7 @@ def flatten(metrics: dict) -> dict[str, Any]:
     return row
 
 
-def run_job(job: Job, record_extra: tuple[str, ...] = ()) -> dict[str, Any]:
+def run_job(job: Job) -> dict[str, Any]:
     """Run one job in this process; always returns a row (status 'error' on any failure)."""
     from blocks.graph import build
     from blocks.loader import apply_sets
@@ -102,7 +101,7 @@ def run_job(job: Job, record_extra: tuple[str, ...] = ()) -> dict[str, Any]:
         apply_sets(res, list(job.sets))
         graph = build(res)
         plant, profile = profile_of(graph)
-        record = list(record_extra) + (profile.records(graph, plant) if profile else ["*"])
+        record = profile.records(graph, plant) if profile else ["*"]
         sim = _simulator(graph, record)
         sim.reset(job.seed)
         setup = time.perf_counter() - start
@@ -376,7 +375,3 @@ def _progress(total: int, initial: int, enabled: bool):
     from tqdm import tqdm
 
     return tqdm(total=total, initial=initial, unit="run", smoothing=0.1, dynamic_ncols=True)
-
-
-def job_list(rows: Iterable[dict]) -> list[str]:
-    return sorted(r["job"] for r in rows)
