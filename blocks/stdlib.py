@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .block import Block, Port, register
 
@@ -51,6 +51,60 @@ class Sine(Block):
     @staticmethod
     def output(t, amplitude, frequency, phase, offset):
         return offset + amplitude * math.sin(2.0 * math.pi * frequency * t + phase)
+
+
+@register
+class Schedule(Block):
+    """A signal over time from points (t_k, v_k), t_k non-decreasing: v_0 before t_0, the
+    last value after the end; between points it holds v_k (``ramp: false``, a staircase) or
+    moves linearly to v_(k+1) (``ramp: true``). Every lane gets the same schedule.
+
+    The one time table of the project: descending commands, pushes and disturbances switched
+    while walking all read it. The segment index k is state and moves on by at most one point
+    per step, so points closer together than dt are passed one step late each.
+    """
+
+    type_name = "schedule"
+    kind = "source"
+
+    class Params(_P):
+        times: list[float] = Field([0.0], min_length=1, max_length=1024,
+                                         description="times of the points [s], non-decreasing")
+        values: list[float] = Field([0.0], min_length=1, max_length=1024,
+                                          description="the value at each time")
+        ramp: bool = Field(False, description="interpolate between points (else hold)")
+        points: float = Field(0.0, description="number of points (set from times)")
+
+        @model_validator(mode="after")
+        def _consistent(self):
+            if len(self.values) != len(self.times):
+                raise ValueError(f"{len(self.values)} values for {len(self.times)} times; "
+                                 "give one value per time")
+            if not all(math.isfinite(x) for x in (*self.times, *self.values)):
+                raise ValueError("times and values must be finite numbers")
+            if any(b < a for a, b in zip(self.times, self.times[1:], strict=False)):
+                raise ValueError(f"times must not decrease, got {list(self.times)}")
+            self.points = float(len(self.times))
+            return self
+
+    outputs = {"y": ANY}
+    state = {"k": 0.0}
+
+    @staticmethod
+    def output(k, times, values, ramp, points, t):
+        i = int(k)
+        j = min(i + 1, int(points) - 1)
+        span = times[j] - times[i]
+        frac = min(max((t - times[i]) / span, 0.0), 1.0) if span > 0.0 else 0.0
+        held = values[j] if t >= times[j] else values[i]
+        moved = values[i] + (values[j] - values[i]) * frac
+        inside = 1.0 if t >= times[i] else 0.0
+        return moved if ramp and inside > 0.0 else held
+
+    @staticmethod
+    def update(k, times, points, t, dt):
+        j = min(int(k) + 1, int(points) - 1)
+        return k + 1.0 if (j > int(k) and t + dt >= times[j]) else k
 
 
 @register

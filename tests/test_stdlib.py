@@ -68,3 +68,33 @@ def test_noise_is_seeded_white_and_scaled():
     assert a.mean() == pytest.approx(1.0, abs=0.02)
     assert a.std() == pytest.approx(0.5, rel=0.03)
     assert abs(np.corrcoef(a[:-1], a[1:])[0, 1]) < 0.03
+
+
+def _schedule_closed_form(t, times, values, ramp):
+    if ramp:
+        return np.interp(t, times, values)
+    idx = np.searchsorted(np.asarray(times), t, side="right") - 1
+    return np.asarray(values)[np.clip(idx, 0, len(values) - 1)]
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("ramp", [False, True])
+def test_schedule_holds_or_ramps_between_its_points(mode, ramp):
+    times, values = [0.05, 0.1, 0.1, 0.3], [1.0, -2.0, 4.0, 0.5]
+    y = run_block("schedule", {"times": times, "values": values, "ramp": ramp},
+                  steps=400, mode=mode)["y"]
+    t = np.arange(400) * 1e-3
+    expected = _schedule_closed_form(t, times, values, ramp)
+    # two points at 0.1 s: the second is passed one step late (documented)
+    late = np.isclose(t, 0.1)
+    assert np.allclose(y[~late], expected[~late], atol=1e-12)
+    assert y[0] == 1.0 and y[-1] == 0.5
+
+
+def test_schedule_rejects_unequal_or_decreasing_points():
+    from blocks.stdlib import Schedule
+
+    with pytest.raises(ValueError, match="one value per time"):
+        Schedule.Params(times=[0.0, 1.0], values=[1.0])
+    with pytest.raises(ValueError, match="must not decrease"):
+        Schedule.Params(times=[1.0, 0.5], values=[1.0, 2.0])
