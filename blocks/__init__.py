@@ -18,6 +18,11 @@ __all__ = ["Block", "BoundaryBlock", "Graph", "GraphError", "Port", "Problem", "
            "Simulator", "Table", "build", "load", "register", "registry", "resolve"]
 
 
-def load(path: str | Path, sets: list[str] | None = None) -> Graph:
-    """Resolve, validate and build a graph file; raises GraphError listing every problem."""
-    return build(resolve(path, sets))
+def load(path: str | Path, sets: list[str] | None = None, overlays=()) -> Graph:
+    """Resolve (with overlays, then sets), validate and build a graph file; raises GraphError
+    listing every problem."""
+    from .loader import apply_overlays, apply_sets
+
+    res = apply_overlays(resolve(path), overlays)
+    apply_sets(res, list(sets or []))
+    return build(res)

@@ -11,6 +11,9 @@ Merge rules for a file that ``extends:`` a base:
 * ``edges``: a named edge replaces the base edge of that name; an unnamed one replaces the
   base edge with the same ``from``/``to``; any other edge is added (so two edges of one file
   may share a from/to pair, e.g. through different lane maps).
+
+An overlay (``--overlay FILE``, a study's ``overlays:``) is a graph file without ``extends:``
+merged by the same rules onto any resolved graph (``apply_overlays``), before --set.
 """
 
 from __future__ import annotations
@@ -225,21 +228,21 @@ def _load_one(path: Path) -> tuple[GraphSpec, LineDict]:
     return spec, raw
 
 
-def _base_problem(base: Path, ref: str) -> str | None:
-    """Why ``extends: ref`` cannot be read (checked before the base is opened)."""
+def _base_problem(base: Path, ref: str, key: str = "extends") -> str | None:
+    """Why ``extends: ref`` (or ``--overlay ref``) cannot be read, checked before it is opened."""
     import os
     import stat
 
     try:
         mode = os.stat(base).st_mode
     except FileNotFoundError:
-        return f"extends: no such file {show(ref)}"
+        return f"{key}: no such file {show(ref)}"
     except (OSError, ValueError) as exc:
-        return f"extends: cannot read {show(ref)}: {getattr(exc, 'strerror', None) or exc}"
+        return f"{key}: cannot read {show(ref)}: {getattr(exc, 'strerror', None) or exc}"
     if stat.S_ISDIR(mode):
-        return f"extends: {show(ref)} is a folder; name a graph file"
+        return f"{key}: {show(ref)} is a folder; name a graph file"
     if not stat.S_ISREG(mode):
-        return f"extends: {show(ref)} is not a regular file (a FIFO, device or socket)"
+        return f"{key}: {show(ref)} is not a regular file (a FIFO, device or socket)"
     return None
 
 
@@ -372,6 +375,40 @@ def _find_edge(edges: list[EdgeSpec], ref: str | None) -> int | None:
         if e.name == ref or edge_key(e).replace(" ", "") == norm:
             return i
     return None
+
+
+def apply_overlays(res: Resolved, overlays, option: str = "--overlay") -> Resolved:
+    """Merge overlay files onto a resolved graph, in order, by the rules of ``extends``.
+
+    An overlay is a graph file without ``extends:`` (e.g. a reflex and its edges) that fits
+    any graph with the nodes it names; it is merged exactly as a child onto its base
+    (``_overlay``). A node it overrides without ``type:`` must exist in the graph; edges to
+    missing nodes or ports are reported by validation at the overlay's line. ``option``
+    names where the list came from (the command line, or a study file's line)."""
+    for ref in overlays:
+        path = Path(ref)
+        why = _base_problem(path, str(ref), "overlay")
+        if why:
+            why = why.removeprefix("overlay: ")
+            if why.startswith("no such file") and path.parent.is_dir():
+                why += suggest(path.name, [p.name for p in path.parent.glob("*.yaml")])
+            raise GraphError([Problem(option, None, why)])
+        spec, raw = _load_one(path)
+        file = str(path)
+        if spec.extends is not None:
+            raise GraphError([Problem(file, _where_of(raw, "extends"),
+                                      "an overlay has no 'extends:'; it is merged onto the "
+                                      "graph it is given with")])
+        problems = [Problem(file, _where_of(raw, "nodes", nid),
+                            f"node '{nid}': the graph has no such node to override; give "
+                            f"'type:' to add one{suggest(nid, res.spec.nodes)}")
+                    for nid, node in spec.nodes.items()
+                    if node is not None and node.type is None and nid not in res.spec.nodes]
+        if problems:
+            raise GraphError(problems)
+        _overlay(res, spec, raw, file)
+        res.files.append(file)
+    return res
 
 
 _PARAM_VALUE = None

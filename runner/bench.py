@@ -109,14 +109,14 @@ _COMPILE_PROBE = """
 import sys, time, json
 t0 = time.perf_counter()
 from blocks import Simulator, load
-sim = Simulator(load(sys.argv[1]))
+sim = Simulator(load(sys.argv[1], overlays=sys.argv[2:]))
 t1 = time.perf_counter()
 timing = sim.prepare()
 print(json.dumps({"import_build_s": t1 - t0, **timing}))
 """
 
 
-def _compile_times(graph_path: str) -> tuple[dict, dict]:
+def _compile_times(graph_path: str, overlays=()) -> tuple[dict, dict]:
     """Compile the graph's step in a fresh process with an empty cache, then load it from
     that cache in another: (miss, hit) timings."""
     import json
@@ -129,21 +129,21 @@ def _compile_times(graph_path: str) -> tuple[dict, dict]:
         env = {**os.environ, "BLOCKS_CACHE": cache}
         out = []
         for _ in range(2):
-            proc = subprocess.run([sys.executable, "-c", _COMPILE_PROBE, graph_path], env=env,
-                                  capture_output=True, text=True, check=True)
+            proc = subprocess.run([sys.executable, "-c", _COMPILE_PROBE, graph_path, *overlays],
+                                  env=env, capture_output=True, text=True, check=True)
             out.append(json.loads(proc.stdout.strip().splitlines()[-1]))
     return out[0], out[1]
 
 
-def _bench_graph(path: str, steps: int) -> None:
+def _bench_graph(path: str, steps: int, overlays=()) -> None:
     from blocks import load
 
-    miss, hit = _compile_times(path)
+    miss, hit = _compile_times(path, overlays)
     print(f"{path}: step compile {miss['step_compile_s']:.2f} s (cache {miss['step_cache']}), "
           f"cache-hit load {hit['step_compile_s']:.3f} s (cache {hit['step_cache']}); run loop "
           f"compile {miss['loop_compile_s']:.2f} s (cache {miss['loop_cache']}), cache-hit "
           f"load {hit['loop_compile_s']:.3f} s (cache {hit['loop_cache']})")
-    sim = Simulator(load(path), mode="compiled")
+    sim = Simulator(load(path, overlays=overlays), mode="compiled")
     sim.prepare()
     controls = _record_controls(sim, steps)
     # interleaved repeats, medians quoted: one slow repeat (a busy core) does not decide
@@ -205,7 +205,7 @@ def bench(args) -> int:
               f"(timestep {m.opt.timestep * 1e3:g} ms)")
         return 0
     if args.graph:
-        _bench_graph(args.graph, steps)
+        _bench_graph(args.graph, steps, getattr(args, "overlay", []))
         return 0
     graph = synthetic_graph()
     n_blocks = len(graph.nodes)

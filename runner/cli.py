@@ -104,7 +104,7 @@ def _cmd_validate(args) -> int:
     failed = 0
     for path in args.files:  # one bad file (even a missing one) does not stop the others
         try:
-            graph = load(path)
+            graph = load(path, overlays=args.overlay)
         except UserError as exc:
             failed += 1
             for line in exc.lines():
@@ -125,7 +125,7 @@ def _cmd_visualize(args) -> int:
         raise UserError(f"{args.out!r}: the diagram must end in .svg, .png, .dot or .mmd",
                         "-o")
     _output_file(args.out, "-o")
-    graph = load(args.file)
+    graph = load(args.file, overlays=args.overlay)
     write_diagram(graph, Path(args.out))
     print(f"wrote {args.out}")
     return 0
@@ -177,7 +177,7 @@ def _claim_run_folder(args) -> None:
     args.folder.info = {"graph": args.graph, "requested_s": args.duration, "seed": args.seed,
                         "mode": args.mode, "noise": args.noise,
                         "sensor_delay": args.sensor_delay, "terrain": args.terrain,
-                        "sets": args.set or []}
+                        "sets": args.set or [], "overlays": args.overlay}
     args.on_interrupt = _run_interrupted
     args.on_error = lambda: args.folder.release()
 
@@ -205,7 +205,7 @@ def _cmd_run(args) -> int:
                       out=str(args.folder.path), sets=args.set or [],
                       record=args.record or [], noise=args.noise,
                       sensor_delay=args.sensor_delay, terrain=args.terrain, mode=args.mode,
-                      video=args.video, report=not args.no_report)
+                      video=args.video, report=not args.no_report, overlays=args.overlay)
     out, run = execute(opts)
     print(f"{run['status']}: {run['duration_s']:.2f} s simulated in {run['wall_s']:.2f} s "
           f"({run['backend']}) -> {out}")
@@ -281,7 +281,7 @@ def _cmd_bench(args) -> int:
         from blocks import load
         from blocks.errors import UserError
 
-        graph = load(args.graph)
+        graph = load(args.graph, overlays=args.overlay)
         if not any(n.cls.is_boundary() for n in graph.nodes.values()):
             raise UserError("bench GRAPH times a closed loop: the graph has no boundary block "
                             "(plant); run `blocks bench` alone for the controller timing",
@@ -386,17 +386,25 @@ def _cmd_view(args) -> int:
     return view(args.target)
 
 
+def _overlay_option(s: argparse.ArgumentParser) -> None:
+    s.add_argument("--overlay", action="append", default=[], metavar="FILE",
+                   help="graph file (no extends:) merged onto the graph before --set, e.g. "
+                        "graphs/overlays/tonic.yaml; repeatable, applied in order")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="blocks", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("validate", help="check graph files; one line per problem")
     s.add_argument("files", nargs="+")
+    _overlay_option(s)
     s.set_defaults(fn=_cmd_validate)
 
     s = sub.add_parser("visualize", help="draw a graph (.svg, .png, .dot, .mmd)")
     s.add_argument("file")
     s.add_argument("-o", "--out", required=True)
+    _overlay_option(s)
     s.set_defaults(fn=_cmd_visualize)
 
     s = sub.add_parser("list", help="block types with their ports and parameters")
@@ -431,6 +439,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--video", action="store_true", help="also render walk.mp4")
     s.add_argument("--no-report", action="store_true",
                    help="metrics only: skip the report's figures (faster)")
+    _overlay_option(s)
     s.set_defaults(fn=_cmd_run, prepare=_claim_run_folder)
 
     s = sub.add_parser("analyze", help="recompute metrics and figures of a run folder")
@@ -451,6 +460,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--sweep", metavar="STUDY",
                    help="a study's throughput: 1 worker against 2, interleaved repeats")
     s.add_argument("--repeats", type=_ranged(int, 1, 20), default=3)
+    _overlay_option(s)
     s.set_defaults(fn=_cmd_bench)
 
     for name, fn, text in (("sweep", _cmd_sweep, "run every job of a study file into one table"),

@@ -21,7 +21,7 @@ import numpy as np
 from blocks import Simulator, build, resolve
 from blocks.atomic import write_json, write_npz, write_text
 from blocks.disturb import add_delay, add_noise
-from blocks.loader import apply_sets, resolved_yaml
+from blocks.loader import apply_overlays, apply_sets, resolved_yaml
 from blocks.plan import unmatched_patterns
 from blocks.profile import profile_of
 from blocks.spec import parse_duration
@@ -44,6 +44,7 @@ class RunOptions:
     mode: str = "compiled"
     video: bool = False
     report: bool = True          # the report's figures (metrics are always computed)
+    overlays: list[str] = field(default_factory=list)   # merged onto the graph before --set
 
 
 def _git_revision() -> str | None:
@@ -64,8 +65,9 @@ def apply_disturbances(res, noise: float, sensor_delay: str, terrain: str | None
 
 
 def prepare(opts: RunOptions):
-    """Resolve, disturb, then apply --set (so it reaches the inserted noise nodes too)."""
-    res = resolve(opts.graph)
+    """Resolve, overlay, disturb, then apply --set (so it reaches the inserted noise nodes
+    too)."""
+    res = apply_overlays(resolve(opts.graph), opts.overlays)
     apply_disturbances(res, opts.noise, opts.sensor_delay, opts.terrain)
     apply_sets(res, list(opts.sets))
     return res, build(res)
@@ -124,6 +126,7 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
             "duration_s": result.duration_s, "requested_s": opts.duration, "seed": opts.seed,
             "dt": graph.dt, "mode": opts.mode, "backend": sim.backend, "noise": opts.noise,
             "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
+            "overlays": opts.overlays,
             "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
                 resolved_yaml(res).encode()).hexdigest(),
             "structure": sim.structure,

@@ -3,7 +3,9 @@ located messages like graph files, and expanded into jobs.
 
 ```yaml
 description: model 11 at several CPG shares under noise
-graphs: {reflex: ../graphs/reflex.yaml, m11: ../graphs/hybrid/model11.yaml}
+graphs: {reflex: ../graphs/reflex.yaml, m11: ../graphs/hybrid/model11.yaml,
+         tonic: {file: ../graphs/reflex.yaml, overlays: [../graphs/overlays/tonic.yaml]}}
+overlays: []                 # overlay files merged onto every graph (before a graph's own)
 duration: 60                 # s per run
 window: [10, 60]             # analysis window (s)
 seeds: [0, 1, 2]
@@ -101,9 +103,21 @@ class Optimize(_Strict):
     rng_seed: int = Field(1, ge=1, description="seed of the CMA-ES sampler")
 
 
+class GraphEntry(_Strict):
+    """A graph of a study with overlays of its own (e.g. the same controller plus a reflex)."""
+
+    file: str = Field(description="graph file, relative to the study file")
+    overlays: list[str] = Field(default_factory=list,
+                                description="overlay files merged onto it, in order")
+
+
 class StudySpec(_Strict):
     description: str = ""
-    graphs: dict[str, str] | list[str] = Field(description="graph files (names -> paths)")
+    graphs: dict[str, str | GraphEntry] | list[str] = Field(
+        description="graph files (names -> paths, or -> {file, overlays})")
+    overlays: list[str] = Field(default_factory=list,
+                                description="overlay files merged onto every graph (relative "
+                                            "to the study file), before a graph's own")
     duration: float = Field(60.0, gt=0.0, le=3600.0, description="seconds per run")
     window: tuple[float, float] | None = Field(None, description="analysis window [a, b] s")
     seeds: list[int] = Field(default_factory=lambda: [0])
@@ -153,12 +167,15 @@ class Job:
     terrain: str | None
     duration: float
     window: tuple[float, float] | None
+    overlays: tuple[str, ...] = ()   # absolute paths, merged onto the graph in order
 
     @property
     def key(self) -> str:
         """A hash of what decides the result: the resume key of the results table."""
         data = [self.graph, self.sets, self.noise, self.sensor_delay, self.terrain,
                 self.seed, self.duration, self.window]
+        if self.overlays:  # only then: the keys of studies without overlays stay as they were
+            data.append(list(self.overlays))
         return hashlib.sha256(json.dumps(data, default=str).encode()).hexdigest()[:16]
 
     def columns(self) -> dict[str, Any]:
@@ -172,6 +189,7 @@ class Study:
     file: Path
     graphs: dict[str, Path] = field(default_factory=dict)
     raw: LineDict | None = None
+    overlays: dict[str, tuple[str, ...]] = field(default_factory=dict)  # graph name -> files
 
     @property
     def name(self) -> str:
@@ -189,7 +207,7 @@ class Study:
                         out.append(Job(gname, str(gpath), cname, seed, point,
                                        tuple(cond_sets + self.point_sets(point)), cond.noise,
                                        cond.sensor_delay, cond.terrain, self.spec.duration,
-                                       self.spec.window))
+                                       self.spec.window, self.overlays.get(gname, ())))
         return out
 
     def template_axes(self) -> set[str]:
@@ -214,12 +232,18 @@ class Study:
 
     def _nodes_of(self, gname: str) -> set[str]:
         if gname not in self._node_cache:
-            from blocks.loader import resolve
-
-            res = resolve(self.graphs[gname])
+            res = self.resolve(gname)
             self._node_cache[gname] = set(res.spec.nodes) | set(res.spec.constants) | {
                 e.name for e in res.spec.edges if e.name}
         return self._node_cache[gname]
+
+
+    def resolve(self, gname: str):
+        """The named graph resolved, with its overlays merged."""
+        from blocks.loader import apply_overlays, resolve
+
+        return apply_overlays(resolve(self.graphs[gname]), self.overlays.get(gname, ()),
+                              str(self.file))
 
 
 def study_schema() -> dict:
@@ -284,17 +308,35 @@ def load_study(path: str | Path) -> Study:
         Path(g).stem: g for g in spec.graphs}
     study = Study(spec, path, {}, raw)
     problems = []
-    for name, rel in graphs.items():
+    for name, entry in graphs.items():
+        rel = entry.file if isinstance(entry, GraphEntry) else entry
         gpath = (path.resolve().parent / rel).resolve()
         if not gpath.is_file():
             problems.append(Problem(file, _line_of(raw, ("graphs", name)) if isinstance(
                 spec.graphs, dict) else _line_of(raw, ("graphs",)),
                 f"graphs: no graph file '{rel}' (paths are relative to the study file)"))
         study.graphs[name] = gpath
+        own = entry.overlays if isinstance(entry, GraphEntry) else []
+        study.overlays[name] = tuple(
+            _overlay_path(study, raw, loc, rel_ov, problems)
+            for loc, rel_ov in [*((("overlays", i), o) for i, o in enumerate(spec.overlays)),
+                                *((("graphs", name, "overlays", i), o)
+                                  for i, o in enumerate(own))])
     if problems:
         raise GraphError(problems)
     _check_references(study, raw, file)
     return study
+
+
+def _overlay_path(study: Study, raw: LineDict, loc: tuple, rel: str,
+                  problems: list[Problem]) -> str:
+    """An overlay file of the study as an absolute path (a missing one is a located problem)."""
+    opath = (study.file.resolve().parent / rel).resolve()
+    if not opath.is_file():
+        problems.append(Problem(str(study.file), _line_of(raw, loc),
+                                f"{loc[0]}: no overlay file '{rel}' (paths are relative to "
+                                f"the study file)"))
+    return str(opath)
 
 
 def _rel_sets(study: Study, sets: list[str]) -> list[str]:
@@ -311,7 +353,7 @@ def _rel_sets(study: Study, sets: list[str]) -> list[str]:
 def _check_references(study: Study, raw: LineDict, file: str) -> None:
     """Templates, condition sets and every axis value against the graphs, before any job."""
     from blocks.graph import build
-    from blocks.loader import apply_sets, resolve
+    from blocks.loader import apply_sets
 
     from .run import apply_disturbances
 
@@ -366,7 +408,7 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
                     continue
                 seen.add(tuple(sets))
                 try:
-                    res = resolve(study.graphs[gname])
+                    res = study.resolve(gname)
                     apply_disturbances(res, cond.noise, cond.sensor_delay, cond.terrain)
                     apply_sets(res, sets)
                     build(res)

@@ -32,19 +32,19 @@ JOURNAL = "results.jsonl"
 TABLE = "results.parquet"
 
 # -- the worker side -------------------------------------------------------------------------
-_RESOLVED: dict[tuple, Any] = {}     # (graph, noise, delay, terrain) -> resolved spec
+_RESOLVED: dict[tuple, Any] = {}     # (graph, overlays, noise, delay, terrain) -> resolved
 _SIMS: dict[str, Any] = {}           # structure key -> Simulator
 _STATS = {"jobs": 0, "compiled": 0}
 
 
 def _resolved(job: Job):
-    from blocks.loader import resolve
+    from blocks.loader import apply_overlays, resolve
 
     from .run import apply_disturbances
 
-    key = (job.graph, job.noise, job.sensor_delay, job.terrain)
+    key = (job.graph, job.overlays, job.noise, job.sensor_delay, job.terrain)
     if key not in _RESOLVED:
-        res = resolve(job.graph)
+        res = apply_overlays(resolve(job.graph), job.overlays)
         apply_disturbances(res, job.noise, job.sensor_delay, job.terrain)
         _RESOLVED[key] = res
     return copy.deepcopy(_RESOLVED[key])
