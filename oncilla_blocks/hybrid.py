@@ -212,8 +212,11 @@ class AdaptivePhase(Block):
     """Load-entrained phase oscillator whose rhythm follows the step cycle (beyond the thesis):
     eq. 5.15, phi' = omega - sigma GRF cos(phi), with omega and sigma estimated while walking.
 
-    A stance onset is GRF crossing ``threshold`` upwards after it fell below ``release``
-    (hysteresis, so sensor noise is not counted as steps). At each onset after the first, with
+    A stance onset is GRF rising above ``threshold`` once the foot has been unloaded (GRF
+    below ``release``) for ``min_swing``: the evidence of unloading grows by dt each step
+    below ``release`` and shrinks by dt each step above it, so neither contact chatter within
+    a stance (dips for a few ms) nor sensor noise in the air counts as a step. At each onset
+    after the first, with
     the step period T since the last onset (0.2 .. 3 s), omega <- omega + gain (margin 2 pi / T
     - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
     (1 - gain) per cycle. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
@@ -229,9 +232,11 @@ class AdaptivePhase(Block):
         margin: float = Field(1.1, gt=0.0, le=3.0, description="omega = margin 2 pi / T")
         gain: float = Field(0.3, ge=0.0, le=1.0, description="omega's step per cycle")
         ratio: float = Field(0.95, ge=0.0, le=2.0, description="sigma = ratio omega / load")
-        # hysteresis: sensor noise (5 % is 1.5 N) must not count as steps
+        # sensor noise (5 % is 1.5 N) and contact chatter must not count as steps
         threshold: float = Field(6.0, ge=0.0, description="stance onset: GRF above this [N]")
-        release: float = Field(2.0, ge=0.0, description="stance ends: GRF below this [N]")
+        release: float = Field(2.0, ge=0.0, description="foot unloaded: GRF below this [N]")
+        min_swing: float = Field(0.08, ge=0.0, le=1.0,
+                                 description="unloaded this long before an onset counts [s]")
         load0: float = Field(10.0, gt=0.0, description="start mean stance GRF [N]")
         load_rate: float = Field(0.002, ge=0.0, le=1.0, description="load filter per step")
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
@@ -239,17 +244,19 @@ class AdaptivePhase(Block):
     inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}
     outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
                "omega": Port(unit="rad/s", range=(0.0, 30.0), private=True)}
-    state = {"phi": 0.0, "w": "omega0", "t_last": -1.0, "above": 0.0, "load": "load0"}
+    state = {"phi": 0.0, "w": "omega0", "t_last": -1.0, "unloaded": 0.0, "load": "load0"}
 
     @staticmethod
     def output(phi, w):
         return phi, w
 
     @staticmethod
-    def update(phi, w, t_last, above, load, grf, margin, gain, ratio, threshold, release,
-               load_rate, start, t, dt):
-        on = 1.0 if grf > threshold else (0.0 if grf < release else above)
-        onset = on * (1.0 - above)
+    def update(phi, w, t_last, unloaded, load, grf, margin, gain, ratio, threshold, release,
+               min_swing, load_rate, start, t, dt):
+        on = 1.0 if grf > threshold else 0.0
+        onset = on * (unloaded >= min_swing) * (unloaded > 0.0)
+        evidence = unloaded + (dt if grf < release else -dt)
+        evidence = min(max(evidence, 0.0), 2.0 * min_swing + dt) * (1.0 - onset)
         period = t - t_last
         valid = onset * (t_last >= 0.0) * (period > 0.2) * (period < 3.0)
         w_next = w + valid * gain * (margin * TWO_PI / max(period, 1e-3) - w)
@@ -257,7 +264,7 @@ class AdaptivePhase(Block):
         rate = (w - sigma * grf * math.cos(phi)) * (t >= start)
         nxt = phi + dt * rate
         return (nxt - TWO_PI * math.floor(nxt / TWO_PI), w_next,
-                t_last + onset * (t - t_last), on, load + on * load_rate * (grf - load))
+                t_last + onset * (t - t_last), evidence, load + on * load_rate * (grf - load))
 
 
 @register
