@@ -7,6 +7,8 @@ lanes:
 groups:
   fore: [FL, FR]
   hind: [HL, HR]
+  left: [FL, HL]           # y > 0; roll is + with the left side up
+  right: [FR, HR]
 maps:                      # destination lane: source lane
   contralateral: {FL: FR, FR: FL, HL: HR, HR: HL}
   ipsilateral: {FL: HL, FR: HR, HL: FL, HR: FR}

@@ -137,7 +137,8 @@ def run_job_folder(job: Job, out: str, figures: bool) -> dict[str, Any]:
         folder, run = execute(RunOptions(graph=job.graph, duration=job.duration, seed=job.seed,
                                          out=str(Path(out) / job.key), sets=list(job.sets),
                                          noise=job.noise, sensor_delay=job.sensor_delay,
-                                         terrain=job.terrain, report=figures))
+                                         terrain=job.terrain, report=figures,
+                                         overlays=list(job.overlays)))
         metrics_path = Path(folder) / "metrics.json"
         metrics = json.loads(metrics_path.read_text()) if metrics_path.exists() else {}
         if job.window and metrics:
