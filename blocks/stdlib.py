@@ -6,7 +6,7 @@ import math
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from .block import Block, Port, register
+from .block import Block, Port, Table, register
 
 # "*" makes the generic blocks unit-polymorphic: they take the unit of what they are wired to
 ANY = Port(unit="*", range=(-1.0, 1.0))
@@ -224,16 +224,50 @@ class LeakyIntegrator(Block):
 
 @register
 class Noise(Block):
-    """y = u + sd * N(0, 1), white and seeded by the run's seed."""
+    """y = u + sd * gain * N(0, 1), white and seeded by the run's seed."""
 
     type_name = "noise"
 
     class Params(_P):
         sd: float = Field(0.0, ge=0.0, description="standard deviation, in the port's unit")
 
-    inputs = {"u": ANY}
+    # gain 1 multiplies exactly, so a noise node without a gain edge is bit-identical to u +
+    # sd randn; a schedule on it switches the noise during a run
+    inputs = {"u": ANY, "gain": Port(unit="1", range=(0.0, 1.0), default=1.0,
+                                     doc="scales sd (a schedule switches noise on and off)")}
     outputs = {"y": ANY}
 
     @staticmethod
-    def output(u, sd, randn):
-        return u + sd * randn
+    def output(u, sd, gain, randn):
+        return u + sd * randn * gain
+
+
+@register
+class VariableDelay(Block):
+    """y(n) = u(n - k), k = round(delay / dt) steps (at most ``slots`` - 1), read from a ring
+    of ``slots`` past inputs; k = 0 passes u through. Until it fills, the ring reads 0, as an
+    edge's delay line does. ``delay`` is a signal, so a schedule changes it during a run;
+    a constant delay gives the same values as the edge's delay line."""
+
+    type_name = "delay.variable"
+    kind = "math"
+
+    class Params(_P):
+        slots: int = Field(64, ge=2, le=100_000, description="ring length: longest delay + 1 "
+                                                             "[steps]")
+
+    inputs = {"u": ANY, "delay": Port(unit="s", range=(0.0, 0.1), default=0.0,
+                                      doc="the transport delay now [s]")}
+    outputs = {"y": ANY}
+    state = {"head": 0.0, "ring": Table("slots")}
+
+    @staticmethod
+    def output(u, delay, head, ring, slots, dt):
+        n = int(slots)
+        k = min(int(delay / dt + 0.5), n - 1)
+        return u if k == 0 else ring[(int(head) - k + n) % n]
+
+    @staticmethod
+    def update(head, u, ring, slots):
+        ring[int(head)] = u
+        return (head + 1.0) % int(slots)
