@@ -148,7 +148,11 @@ class PhaseOscillator(Block):
                 self.sigma = float(data["sigma"])
             return self
 
-    inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}
+    # a descending speed command scales omega online (oncilla_blocks/commands.py); the
+    # default 1 leaves every graph that does not wire it bit for bit as before
+    inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg"),
+              "omega_gain": Port(unit="1", range=(0.0, 2.0), default=1.0,
+                                 doc="scales omega (a speed command)")}
     outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI))}
     state = {"phi": "phi0"}
 
@@ -157,8 +161,8 @@ class PhaseOscillator(Block):
         return phi
 
     @staticmethod
-    def update(phi, grf, omega, sigma, start, t, dt):
-        rate = (omega - sigma * grf * math.cos(phi)) * (t >= start)
+    def update(phi, grf, omega_gain, omega, sigma, start, t, dt):
+        rate = (omega * omega_gain - sigma * grf * math.cos(phi)) * (t >= start)
         nxt = phi + dt * rate
         return nxt - TWO_PI * math.floor(nxt / TWO_PI)
 

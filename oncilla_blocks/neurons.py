@@ -153,7 +153,8 @@ class VestibulospinalReflex(Block):
 class HipOutput(Block):
     """Hip joint output, eq. 5.12: theta_h' = -(alpha_h Psi_stance - gamma_h Psi_swing) + zeta.
 
-    Integrated (forward Euler) to the position command, clipped to [lo, hi].
+    Integrated (forward Euler) to the position command, clipped to [lo, hi]. Optional gains
+    on alpha_h and gamma_h (default 1) carry a speed command.
     """
 
     type_name = "joint.hip"
@@ -166,8 +167,14 @@ class HipOutput(Block):
         lo: float = Field(-40.0, description="command floor [deg]")
         hi: float = Field(40.0, description="command ceiling [deg]")
 
+    # a descending command scales the stance rate online (oncilla_blocks/commands.py); the
+    # default 1 leaves every graph that does not wire it bit for bit as before (x * 1.0 == x)
     inputs = {"stance": ACTIVITY, "swing": ACTIVITY,
-              "zeta": Port(unit="deg/s", range=(-500.0, 500.0), summing=True)}
+              "zeta": Port(unit="deg/s", range=(-500.0, 500.0), summing=True),
+              "stance_gain": Port(unit="1", range=(0.0, 2.0), default=1.0,
+                                  doc="scales alpha_h (a speed command)"),
+              "swing_gain": Port(unit="1", range=(0.0, 2.0), default=1.0,
+                                 doc="scales gamma_h (a speed command)")}
     outputs = {"cmd": DEG_PORT}
     state = {"theta": "theta0"}
 
@@ -176,8 +183,8 @@ class HipOutput(Block):
         return theta
 
     @staticmethod
-    def update(theta, stance, swing, zeta, alpha, gamma, lo, hi, dt):
-        rate = -(alpha * stance - gamma * swing) + zeta
+    def update(theta, stance, swing, zeta, stance_gain, swing_gain, alpha, gamma, lo, hi, dt):
+        rate = -(alpha * stance_gain * stance - gamma * swing_gain * swing) + zeta
         return min(hi, max(lo, theta + dt * rate))
 
 

@@ -28,7 +28,7 @@ from blocks.block import LoopIO
 
 from .analysis import LEGS
 from .runfolder import PROFILE
-from .terrain import TerrainParams, build_spec
+from .terrain import TerrainParams, build_spec, feature_x, start_level
 
 DEG = 180.0 / math.pi
 
@@ -54,6 +54,10 @@ class PlantParams(TerrainParams):
     servo_tau: float = Field(0.0, ge=0.0, le=0.5,
                              description="servo bandwidth: first-order lag of the position "
                                          "targets [s] (0 = ideal servo)")
+    # meets a terrain's feature at another gait phase per seed, also in clean runs
+    start_jitter: float = Field(0.0, ge=0.0, le=1.0,
+                                description="start x drawn per seed from [-start_jitter, 0] "
+                                            "[m]")
     replay_hz: float = Field(30.0, ge=0.0, le=1000.0,
                              description="rate of the pose log used for replay videos")
 
@@ -91,6 +95,8 @@ SENSORS = {
 }
 ATTITUDE = ("pitch", "roll", "yaw")   # from the trunk frame, in this order
 COMMANDS = {"hip_cmd": "hip", "knee_cmd": "knee"}   # input port -> actuator prefix
+FORCE = "trunk_force"   # input port: external force on the trunk (world x, y, z) [N]
+PUSH = "push_force"     # output port: the force applied in the last step, for the traces
 RAD = math.pi / 180.0
 
 # stop codes of _write/_check
@@ -98,9 +104,11 @@ STOP_PHYSICS, STOP_HEIGHT, STOP_TILT, STOP_TOUCH, STOP_COMMAND = 1, 2, 3, 4, 100
 
 
 @numba.njit(cache=True)
-def _read(out, sensordata, src, dst, scale, xmat, trunk, att):
+def _read(out, sensordata, src, dst, scale, xmat, trunk, att, xfrc, push):
     for j in range(src.shape[0]):
         out[dst[j]] = sensordata[src[j]] * scale[j]
+    for j in range(3):
+        out[push + j] = xfrc[trunk, j]
     r6 = xmat[trunk, 6]
     out[att[0]] = math.asin(max(-1.0, min(1.0, r6))) * DEG                      # nose up +
     out[att[1]] = math.atan2(xmat[trunk, 7], xmat[trunk, 8]) * DEG              # left up +
@@ -108,14 +116,18 @@ def _read(out, sensordata, src, dst, scale, xmat, trunk, att):
 
 
 @numba.njit(cache=True)
-def _write(inp, ctrl, ctrl_idx, target, lag):
-    """target += lag (radians(command) - target): the servo's first-order lag."""
+def _write(inp, ctrl, ctrl_idx, target, lag, xfrc, trunk, force):
+    """target += lag (radians(command) - target): the servo's first-order lag; the trunk
+    force slots (ctrl_idx -1) go to xfrc_applied as they are."""
     for j in range(inp.shape[0]):
         if not math.isfinite(inp[j]):
             return STOP_COMMAND + j
     for j in range(inp.shape[0]):
-        target[j] += (inp[j] * RAD - target[j]) * lag[0]
-        ctrl[ctrl_idx[j]] = target[j]
+        if ctrl_idx[j] >= 0:
+            target[j] += (inp[j] * RAD - target[j]) * lag[0]
+            ctrl[ctrl_idx[j]] = target[j]
+    for j in range(3):
+        xfrc[trunk, j] = inp[force + j]
     return 0
 
 
@@ -181,10 +193,16 @@ class OncillaPlant(BoundaryBlock):
         "yaw": Port(unit="deg", range=(-180.0, 180.0), lanes=1, private=True),
         "trunk_pos": Port(unit="m", range=(-10.0, 10.0), lanes=3, private=True),
         "trunk_vel": Port(unit="m/s", range=(-2.0, 2.0), lanes=3, private=True),
+        PUSH: Port(unit="N", range=(-50.0, 50.0), lanes=3, private=True,
+                   doc="external force on the trunk in the last step (world x, y, z)"),
     }
     inputs = {
         "hip_cmd": Port(unit="deg", range=(-20.0, 20.0), lanes=4, doc="leg-axis target"),
         "knee_cmd": Port(unit="deg", range=(60.0, 100.0), lanes=4, doc="knee flexion target"),
+        # optional: unwired it is 0, and existing graphs step exactly as before; several
+        # pushes add up
+        FORCE: Port(unit="N", range=(-50.0, 50.0), lanes=3, default=0.0, summing=True,
+                    doc="external force on the trunk's centre of mass (world x, y, z)"),
     }
 
     def __init__(self, params: PlantParams, lanes: int, dt: float):
@@ -209,11 +227,13 @@ class OncillaPlant(BoundaryBlock):
         self._trunk = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "trunk")
         self._touch = self._sensor_adr("trunk_touch")[0]
         act = {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i): i for i in range(m.nu)}
-        ctrl = np.zeros(len(self.in_buffer), dtype=np.int64)
+        ctrl = np.full(len(self.in_buffer), -1, dtype=np.int64)
         for port, prefix in COMMANDS.items():
             sl = self.in_layout[port]
             ctrl[sl] = [act[f"{prefix}_{leg}"] for leg in LEGS]
         self._ctrl_idx = ctrl
+        self._force = self.in_layout[FORCE].start
+        self._push = self.out_layout[PUSH].start
         # a servo follows its target through its own bandwidth, not at the control rate
         lag = 1.0 - math.exp(-dt / params.servo_tau) if params.servo_tau > 0 else 1.0
         self._lag = np.array([lag])
@@ -234,11 +254,12 @@ class OncillaPlant(BoundaryBlock):
         return list(range(start, start + m.sensor_dim[sid]))
 
     # -- state -------------------------------------------------------------------------------
-    def set_pose(self, hip_deg, knee_deg, height: float) -> None:
-        """Trunk level at ``height``, legs at the given leg-axis and knee angles, at rest."""
+    def set_pose(self, hip_deg, knee_deg, height: float, x: float = 0.0) -> None:
+        """Trunk level at ``height`` (and ``x``), legs at the given leg-axis and knee angles,
+        at rest."""
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        d.qpos[0:3] = (0.0, 0.0, height)
+        d.qpos[0:3] = (x, 0.0, height)
         d.qpos[3:7] = (1.0, 0.0, 0.0, 0.0)
         for leg, hip, knee in zip(LEGS, hip_deg, knee_deg, strict=True):
             jh = m.joint(f"hip_{leg}")
@@ -247,13 +268,17 @@ class OncillaPlant(BoundaryBlock):
             d.qpos[m.jnt_qposadr[jk.id]] = math.radians(knee)
         self.inp["hip_cmd"][:] = hip_deg
         self.inp["knee_cmd"][:] = knee_deg
-        d.ctrl[self._ctrl_idx] = self.in_buffer * RAD
-        self._target[:] = d.ctrl[self._ctrl_idx]
+        cmd = self._ctrl_idx >= 0
+        d.ctrl[self._ctrl_idx[cmd]] = self.in_buffer[cmd] * RAD
+        self._target[cmd] = d.ctrl[self._ctrl_idx[cmd]]
+        self.inp[FORCE][:] = 0.0
         mujoco.mj_forward(m, d)
 
     def reset(self, seed: int) -> None:
         p = self.params
-        self.set_pose(p.hip0, p.knee0, p.start_height)
+        x0 = -p.start_jitter * np.random.default_rng([seed, 7]).uniform() \
+            if p.start_jitter > 0 else 0.0
+        self.set_pose(p.hip0, p.knee0, p.start_height + start_level(p), x0)
         self.stop_reason = ""
         self.status_time = None
         every = max(1, round(1.0 / (p.replay_hz * self.dt))) if p.replay_hz else 0
@@ -275,11 +300,12 @@ class OncillaPlant(BoundaryBlock):
     def read(self) -> None:
         d = self.data
         _read(self.out_buffer, d.sensordata, self._src, self._dst, self._scale, d.xmat,
-              self._trunk, self._att)
+              self._trunk, self._att, d.xfrc_applied, self._push)
 
     def advance(self) -> str:
         m, d = self.model, self.data
-        code = _write(self.in_buffer, d.ctrl, self._ctrl_idx, self._target, self._lag)
+        code = _write(self.in_buffer, d.ctrl, self._ctrl_idx, self._target, self._lag,
+                      d.xfrc_applied, self._trunk, self._force)
         if code:
             return self.stop(code, int(self._counters[0]))
         for _ in range(self.params.substeps):
@@ -297,7 +323,8 @@ class OncillaPlant(BoundaryBlock):
                       args=(d.sensordata, self._src, self._dst, self._scale, d.xmat,
                             self._trunk, self._att, d.ctrl, self._ctrl_idx, self._target,
                             self._lag, d.qpos, self._touch, self._warnings, self._limits,
-                            self._counters, self._log),
+                            self._counters, self._log, d.xfrc_applied, self._push,
+                            self._force),
                       external=MJ_STEP, external_args=(self.model._address, d._address),
                       repeats=self.params.substeps)
 
@@ -327,27 +354,30 @@ class OncillaPlant(BoundaryBlock):
         return "fell"
 
     def extra_traces(self) -> dict[str, np.ndarray]:
-        """The pose log for replay: qpos at ``replay_hz``, from t = 0."""
+        """The pose log for replay (qpos at ``replay_hz``, from t = 0) and the x of the
+        terrain's feature, which progress is measured from."""
+        feature = {"feature_x": np.array([feature_x(self.params)])}
         every = int(self._counters[2])
         if not every:
-            return {}
+            return feature
         qpos = self._log[:int(self._counters[1])].copy()
-        return {"replay_qpos": qpos, "replay_t": np.arange(len(qpos)) * every * self.dt}
+        return {"replay_qpos": qpos, "replay_t": np.arange(len(qpos)) * every * self.dt,
+                **feature}
 
 
 @numba.njit(cache=True)
 def _loop_read(out, sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target,
-               lag, qpos, touch, warnings, limits, counters, log):
-    _read(out, sensordata, src, dst, scale, xmat, trunk, att)
+               lag, qpos, touch, warnings, limits, counters, log, xfrc, push, force):
+    _read(out, sensordata, src, dst, scale, xmat, trunk, att, xfrc, push)
 
 
 @numba.njit(cache=True)
 def _loop_write(inp, sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target,
-                lag, qpos, touch, warnings, limits, counters, log):
-    return _write(inp, ctrl, ctrl_idx, target, lag)
+                lag, qpos, touch, warnings, limits, counters, log, xfrc, push, force):
+    return _write(inp, ctrl, ctrl_idx, target, lag, xfrc, trunk, force)
 
 
 @numba.njit(cache=True)
 def _loop_check(sensordata, src, dst, scale, xmat, trunk, att, ctrl, ctrl_idx, target, lag,
-                qpos, touch, warnings, limits, counters, log):
+                qpos, touch, warnings, limits, counters, log, xfrc, push, force):
     return _check(qpos, xmat, trunk, sensordata, touch, warnings, limits, counters, log)

@@ -88,6 +88,39 @@ def _pose_log(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     return qpos, t
 
 
+def _push_log(run_dir: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """(t, trunk push force N x 3) of a run whose plant recorded it, else None."""
+    try:
+        with np.load(run_dir / "traces.npz", allow_pickle=False) as data:
+            if "trunk_push" not in data.files or "t" not in data.files:
+                return None
+            force, t = np.asarray(data["trunk_push"], float), np.asarray(data["t"], float)
+    except Exception:  # noqa: BLE001 - no arrow rather than no video
+        return None
+    ok = force.ndim == 2 and force.shape[1] == 3 and len(t) == len(force) and len(t) > 1
+    return (t, force) if ok and np.abs(force).max() > 0 else None
+
+
+ARROW_M_PER_N = 0.01     # arrow length per newton of push
+ARROW_RGBA = np.array([0.9, 0.1, 0.1, 1.0], dtype=np.float32)
+
+
+def _draw_push(renderer, mujoco, trunk, force) -> None:
+    """A red arrow along the push, as long as the force, ending above the trunk (where the
+    body does not hide it)."""
+    size = float(np.linalg.norm(force))
+    scene = renderer.scene
+    if size <= 0 or scene.ngeom >= scene.maxgeom:
+        return
+    tip = np.asarray(trunk, float) + (0.0, 0.0, 0.12)
+    tail = tip - force / size * min(0.6, max(0.08, ARROW_M_PER_N * size))
+    geom = scene.geoms[scene.ngeom]
+    mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3),
+                        np.zeros(9), ARROW_RGBA)
+    mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_ARROW, 0.02, tail, tip)
+    scene.ngeom += 1
+
+
 def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
                height: int = 368) -> Path:
     """Replay the pose log of ``run_dir`` into a video with a camera that follows the trunk."""
@@ -120,12 +153,17 @@ def render_run(run_dir: Path, output: Path, fps: int = 30, width: int = 640,
         status = str(json.loads((run_dir / "run.json").read_text()).get("status", ""))
     except (OSError, ValueError, AttributeError):
         status = ""
+    pushes = _push_log(run_dir)
     with imageio.get_writer(tmp, fps=fps, macro_block_size=16) as writer:
         for i in range(0, len(qpos), step):
             data_.qpos[:] = qpos[i]
             mujoco.mj_forward(model, data_)
-            cam.lookat[:] = (data_.qpos[0], data_.qpos[1], 0.12)
+            # follows the trunk's height too: terrains raise the start (step down, hole)
+            cam.lookat[:] = (data_.qpos[0], data_.qpos[1], data_.qpos[2] - 0.05)
             renderer.update_scene(data_, cam)
+            if pushes is not None:
+                k = min(int(np.searchsorted(pushes[0], t[i])), len(pushes[0]) - 1)
+                _draw_push(renderer, mujoco, data_.qpos[:3], pushes[1][k])
             writer.append_data(renderer.render())
     renderer.close()
     os.replace(tmp, output)

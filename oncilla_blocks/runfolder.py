@@ -97,6 +97,9 @@ def standard_traces(traces: dict[str, np.ndarray], plant: str, dt: float) -> dic
     out["trunk_rpy"] = np.column_stack([traces[f"{plant}.roll"], traces[f"{plant}.pitch"],
                                         traces[f"{plant}.yaw"]])
     out["contact"] = contact_from_force(out["foot_force"], dt, Settings())
+    for name, key in (("trunk_push", "push_force"), ("feature_x", "feature_x")):
+        if f"{plant}.{key}" in traces:   # plants of this version (pushes, terrain features)
+            out[name] = traces[f"{plant}.{key}"]
     return out
 
 
@@ -110,6 +113,7 @@ def compute_metrics(traces: dict[str, np.ndarray], run: dict,
     pos = traces["trunk_pos"]
     metrics["distance_m"] = float(pos[-1, 0] - pos[0, 0]) if len(pos) else 0.0
     metrics["speed_mps"] = metrics["distance_m"] / max(run["duration_s"], 1e-9)
+    metrics.update(progress(traces))
     try:
         g, contact = analyze(t, traces["foot_force"], pos, traces["trunk_acc"],
                              traces["trunk_gyro"], s)
@@ -124,6 +128,17 @@ def compute_metrics(traces: dict[str, np.ndarray], run: dict,
                         "analysis_error": str(exc)})
     metrics["settings"] = asdict(s)
     return metrics
+
+
+def progress(traces: dict[str, np.ndarray]) -> dict[str, float | None]:
+    """Progress past the terrain's feature (final trunk x - feature_x) [m] and the largest
+    sideways drift |y - y0| [m]: the robustness study's survival test."""
+    pos = traces["trunk_pos"]
+    if not len(pos):
+        return {"progress_m": None, "y_drift_m": None}
+    feature = float(traces["feature_x"][0]) if len(traces.get("feature_x", ())) else 0.0
+    return {"progress_m": float(pos[-1, 0] - feature),
+            "y_drift_m": float(np.abs(pos[:, 1] - pos[0, 1]).max())}
 
 
 def load_traces(run_dir: str | Path) -> dict[str, np.ndarray]:

@@ -177,7 +177,8 @@ def _claim_run_folder(args) -> None:
     args.folder.info = {"graph": args.graph, "requested_s": args.duration, "seed": args.seed,
                         "mode": args.mode, "noise": args.noise,
                         "sensor_delay": args.sensor_delay, "terrain": args.terrain,
-                        "sets": args.set or [], "overlays": args.overlay}
+                        "sets": args.set or [], "overlays": args.overlay,
+                        "pushes": args.push}
     args.on_interrupt = _run_interrupted
     args.on_error = lambda: args.folder.release()
 
@@ -201,11 +202,15 @@ def _cmd_run(args) -> int:
         check_delay(args.sensor_delay)
     except ValueError as exc:
         raise UserError(str(exc), "--sensor-delay") from None
+    from oncilla_blocks.pushes import check_cli
+
+    check_cli(args.terrain, args.push)
     opts = RunOptions(graph=args.graph, duration=args.duration, seed=args.seed,
                       out=str(args.folder.path), sets=args.set or [],
                       record=args.record or [], noise=args.noise,
                       sensor_delay=args.sensor_delay, terrain=args.terrain, mode=args.mode,
-                      video=args.video, report=not args.no_report, overlays=args.overlay)
+                      video=args.video, report=not args.no_report, overlays=args.overlay,
+                      pushes=args.push)
     out, run = execute(opts)
     print(f"{run['status']}: {run['duration_s']:.2f} s simulated in {run['wall_s']:.2f} s "
           f"({run['backend']}) -> {out}")
@@ -434,7 +439,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="white noise on sensors and commands, as a share of each range "
                         "(0 to 1)")
     s.add_argument("--sensor-delay", default="0", help="delay from sensors, e.g. 12ms")
-    s.add_argument("--terrain", choices=("flat", "ramp", "obstacle"))
+    s.add_argument("--terrain", metavar="NAME",
+                   help="flat, ramp, obstacle, step_up, step_down, bars, rough, hole, "
+                        "side_slope or friction (oncilla_blocks.terrain.TERRAINS); sizes by "
+                        "--set plant.step_height=0.04 etc.")
+    s.add_argument("--push", action="append", default=[], metavar="T:FORCE:DIRECTION:DURATION",
+                   help="push the trunk: FORCE N from T s for DURATION s; DIRECTION left "
+                        "(= lateral), right, forward, backward or a heading in degrees (90 = "
+                        "left); T may be A~B (drawn by the seed); repeatable")
     s.add_argument("--mode", choices=("compiled", "interpreted"), default="compiled")
     s.add_argument("--video", action="store_true", help="also render walk.mp4")
     s.add_argument("--no-report", action="store_true",

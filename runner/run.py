@@ -45,6 +45,7 @@ class RunOptions:
     video: bool = False
     report: bool = True          # the report's figures (metrics are always computed)
     overlays: list[str] = field(default_factory=list)   # merged onto the graph before --set
+    pushes: list[str] = field(default_factory=list)     # --push T:FORCE:DIRECTION:DURATION
 
 
 def _git_revision() -> str | None:
@@ -55,20 +56,27 @@ def _git_revision() -> str | None:
         return None
 
 
-def apply_disturbances(res, noise: float, sensor_delay: str, terrain: str | None) -> None:
-    """The command line's terrain, noise and sensor delay, applied to a resolved graph."""
+def apply_disturbances(res, noise: float, sensor_delay: str, terrain: str | None,
+                       pushes=(), seed: int = 0) -> None:
+    """The command line's terrain, noise, sensor delay and pushes, applied to a resolved
+    graph (pushes after the noise: a push is a disturbance, not a noisy command)."""
     if terrain:
         _set_on_boundaries(res, "terrain", terrain)
     add_noise(res, noise)
     if parse_duration(sensor_delay) > 0:
         add_delay(res, sensor_delay)
+    if pushes:
+        from oncilla_blocks.pushes import splice_pushes
+
+        splice_pushes(res, pushes, seed)
 
 
 def prepare(opts: RunOptions):
     """Resolve, overlay, disturb, then apply --set (so it reaches the inserted noise nodes
     too)."""
     res = apply_overlays(resolve(opts.graph), opts.overlays)
-    apply_disturbances(res, opts.noise, opts.sensor_delay, opts.terrain)
+    apply_disturbances(res, opts.noise, opts.sensor_delay, opts.terrain, opts.pushes,
+                       opts.seed)
     apply_sets(res, list(opts.sets))
     return res, build(res)
 
@@ -126,7 +134,7 @@ def execute(opts: RunOptions) -> tuple[Path, dict]:
             "duration_s": result.duration_s, "requested_s": opts.duration, "seed": opts.seed,
             "dt": graph.dt, "mode": opts.mode, "backend": sim.backend, "noise": opts.noise,
             "sensor_delay": opts.sensor_delay, "terrain": opts.terrain, "sets": opts.sets,
-            "overlays": opts.overlays,
+            "overlays": opts.overlays, "pushes": opts.pushes,
             "wall_s": result.wall_s, "graph_sha256": hashlib.sha256(
                 resolved_yaml(res).encode()).hexdigest(),
             "structure": sim.structure,

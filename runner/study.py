@@ -43,7 +43,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from blocks.errors import GraphError, Problem, suggest
+from blocks.errors import GraphError, Problem, UserError, suggest
 from blocks.loader import _line_of
 from blocks.yamlsafe import LineDict, load_yaml
 
@@ -62,6 +62,9 @@ class Condition(_Strict):
     terrain: str | None = Field(None, description="terrain of the plant (its 'terrain' param)")
     sets: list[str] = Field(default_factory=list,
                             description="--set overrides for the graphs that have the node")
+    pushes: list[str] = Field(default_factory=list,
+                              description="--push T:FORCE:DIRECTION:DURATION; '{axis}' fields "
+                                          "are filled from the grid point")
 
     @field_validator("sensor_delay", mode="before")
     @classmethod
@@ -168,6 +171,7 @@ class Job:
     duration: float
     window: tuple[float, float] | None
     overlays: tuple[str, ...] = ()   # absolute paths, merged onto the graph in order
+    pushes: tuple[str, ...] = ()     # --push texts, grid fields filled
 
     @property
     def key(self) -> str:
@@ -176,6 +180,8 @@ class Job:
                 self.seed, self.duration, self.window]
         if self.overlays:  # only then: the keys of studies without overlays stay as they were
             data.append(list(self.overlays))
+        if self.pushes:   # likewise
+            data.append(["pushes", *self.pushes])
         return hashlib.sha256(json.dumps(data, default=str).encode()).hexdigest()[:16]
 
     def columns(self) -> dict[str, Any]:
@@ -207,12 +213,14 @@ class Study:
                         out.append(Job(gname, str(gpath), cname, seed, point,
                                        tuple(cond_sets + self.point_sets(point)), cond.noise,
                                        cond.sensor_delay, cond.terrain, self.spec.duration,
-                                       self.spec.window, self.overlays.get(gname, ())))
+                                       self.spec.window, self.overlays.get(gname, ()),
+                                       _fill(cond.pushes, point)))
         return out
 
     def template_axes(self) -> set[str]:
         used = set()
-        for text in self.spec.sets:
+        for text in self.spec.sets + [p for c in self.spec.conditions.values()
+                                      for p in c.pushes]:
             used |= {f for _, f, _, _ in string.Formatter().parse(text) if f}
         return used
 
@@ -252,6 +260,12 @@ def study_schema() -> dict:
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "blocks study file"
     return schema
+
+
+def _fill(templates: list[str], point: tuple) -> tuple[str, ...]:
+    """Templates ('{axis}' fields) filled with the grid point's values."""
+    values = dict(point)
+    return tuple(t.format(**values) for t in templates)
 
 
 def _yaml_value(v) -> str:
@@ -362,6 +376,16 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
     for cond in spec.conditions.values():
         cond.sets = _rel_sets(study, cond.sets)
     known_axes = set(spec.grid)
+    for cname, cond in spec.conditions.items():
+        for j, text in enumerate(cond.pushes):
+            try:
+                fields = {f for _, f, _, _ in string.Formatter().parse(text) if f}
+            except ValueError as exc:
+                fields = {f"<{exc}>"}
+            for f in fields - known_axes:
+                problems.append(Problem(file, _line_of(raw, ("conditions", cname, "pushes", j)),
+                                        f"conditions.{cname}.pushes: '{{{f}}}' is not a grid "
+                                        f"axis{suggest(f, known_axes)}"))
     for i, text in enumerate(spec.sets):
         try:
             fields = {f for _, f, _, _ in string.Formatter().parse(text) if f}
@@ -404,12 +428,14 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
                 sets = _applicable(cond.sets, study._nodes_of(gname)) + study.point_sets(point)
                 if opt is not None and not probe and gname == opt.graph:
                     sets += [f"{p.key}={p.lo}" for p in opt.params]
-                if tuple(sets) in seen:
+                pushes = _fill(cond.pushes, tuple(first.items()) + point)
+                if (tuple(sets), pushes) in seen:
                     continue
-                seen.add(tuple(sets))
+                seen.add((tuple(sets), pushes))
                 try:
                     res = study.resolve(gname)
-                    apply_disturbances(res, cond.noise, cond.sensor_delay, cond.terrain)
+                    apply_disturbances(res, cond.noise, cond.sensor_delay, cond.terrain,
+                                       pushes)
                     apply_sets(res, sets)
                     build(res)
                 except GraphError as exc:
@@ -417,6 +443,10 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
                     for p in exc.problems:
                         problems.append(Problem(file, line, f"graph {gname}, condition "
                                                             f"{cname}: {p}"))
+                    break
+                except UserError as exc:   # a bad push text
+                    problems.append(Problem(file, _line_of(raw, ("conditions", cname, "pushes")),
+                                            f"conditions.{cname}.pushes: {exc.message}"))
                     break
     if problems:
         raise GraphError(problems[:20])

@@ -42,10 +42,13 @@ def _resolved(job: Job):
 
     from .run import apply_disturbances
 
-    key = (job.graph, job.overlays, job.noise, job.sensor_delay, job.terrain)
+    # a push's time may be drawn by the seed: the seed is part of the key only then
+    key = (job.graph, job.overlays, job.noise, job.sensor_delay, job.terrain, job.pushes,
+           job.seed if job.pushes else None)
     if key not in _RESOLVED:
         res = apply_overlays(resolve(job.graph), job.overlays)
-        apply_disturbances(res, job.noise, job.sensor_delay, job.terrain)
+        apply_disturbances(res, job.noise, job.sensor_delay, job.terrain, job.pushes,
+                           job.seed)
         _RESOLVED[key] = res
     return copy.deepcopy(_RESOLVED[key])
 
@@ -138,6 +141,7 @@ def run_job_folder(job: Job, out: str, figures: bool) -> dict[str, Any]:
                                          out=str(Path(out) / job.key), sets=list(job.sets),
                                          noise=job.noise, sensor_delay=job.sensor_delay,
                                          terrain=job.terrain, report=figures,
+                                         pushes=list(job.pushes),
                                          overlays=list(job.overlays)))
         metrics_path = Path(folder) / "metrics.json"
         metrics = json.loads(metrics_path.read_text()) if metrics_path.exists() else {}

@@ -165,6 +165,10 @@ def test_every_output_port_reads_the_mujoco_sensor_of_its_name():
     for port, value in (("pitch", pitch), ("roll", roll), ("yaw", yaw)):
         assert plant.out[port][0] == pytest.approx(value, abs=1e-9), port
         covered.add(port)
+    d.xfrc_applied[plant._trunk, :3] = (1.0, -2.0, 3.0)   # the push read back from MuJoCo
+    plant.read()
+    assert list(plant.out["push_force"]) == [1.0, -2.0, 3.0]
+    covered.add("push_force")
     assert covered == set(plant.outputs)
 
 

@@ -1,0 +1,144 @@
+"""Descending commands (the thesis's future work, section 8): walking speed and gait chosen
+from above and changed while walking.
+
+The commands themselves are ``schedule`` signals (blocks/stdlib.py): a speed in m/s and a
+gait code (0 trot, 1 lateral-sequence walk). The blocks here map them onto signals the reflex
+network already reads: a gain on the hip's stance rate (joint.hip ``stance_gain``), a gain
+on the CPGs' intrinsic rate (cpg.phase ``omega_gain``) and the gains of the coordination
+pathways (the load pathway into liftoff, a diagonal liftoff coupling). Edge weights stay
+constants; every online change travels as a signal.
+"""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from blocks import Block, Port, register
+
+SPEED = Port(unit="m/s", range=(0.0, 0.3), doc="commanded forward speed")
+GAIN = Port(unit="1", range=(0.0, 2.0))
+GAIT = Port(unit="1", range=(0.0, 1.0), doc="gait code: 0 trot, 1 lateral-sequence walk")
+
+
+class _P(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+@register
+class SpeedGains(Block):
+    """Speed command v -> gains on the hip's stance and swing rates, from the plant's
+    measured speed map v = v0 + (v_ref - v0) g (eq. 5.12 with alpha_h g: a leg in stance
+    turns at alpha_h g, so the trunk moves at about alpha_h g times the leg length):
+    g = clip((v - v0) / (v_ref - v0), g_min, g_max); the swing speeds up with the stance
+    above v_ref and keeps its rate below: swing = max(1, g).
+    """
+
+    type_name = "command.speed_gains"
+    kind = "math"
+
+    class Params(_P):
+        # measured on graphs/reflex.yaml, seed 0, clean, t = 10-30 s (docs/RESULTS.md,
+        # "Descending commands"): alpha_h 20 -> 0.057, 45 -> 0.123, 70 -> 0.185 m/s
+        v_ref: float = Field(0.1234, gt=0.0, le=1.0, description="speed at gain 1 [m/s]")
+        v0: float = Field(0.0058, ge=0.0, lt=0.1,
+                          description="speed the map gives at gain 0 [m/s]")
+        g_min: float = Field(0.2, ge=0.0, le=1.0, description="lowest gain")
+        g_max: float = Field(1.8, ge=1.0, le=2.0, description="highest gain")
+
+    inputs = {"speed": SPEED}
+    outputs = {"stance": GAIN, "swing": GAIN}
+
+    @staticmethod
+    def output(speed, v_ref, v0, g_min, g_max):
+        g = min(g_max, max(g_min, (speed - v0) / (v_ref - v0)))
+        return g, max(1.0, g)
+
+
+@register
+class OmegaGain(Block):
+    """Stance-rate gain g -> CPG rate gain: the step period follows T(g) = T_st / g + T_sw
+    (the stance sweeps a fixed hip angle at alpha_h g, the swing keeps its rate), so
+    omega (eq. 5.15) scales by T(1) / T(g) = (1 + r) / (1 / g + r), r = T_sw / T_st at g = 1.
+    """
+
+    type_name = "command.omega_gain"
+    kind = "math"
+
+    class Params(_P):
+        # graphs/reflex.yaml at gain 1: T_st 0.76 s, T_sw 0.17 s
+        ratio: float = Field(0.22, ge=0.0, le=5.0, description="r = T_sw / T_st at gain 1")
+
+    inputs = {"gain": GAIN}
+    outputs = {"omega_gain": GAIN}
+
+    @staticmethod
+    def output(gain, ratio):
+        return (1.0 + ratio) / (1.0 / max(gain, 1e-3) + ratio)
+
+
+@register
+class GaitGains(Block):
+    """Gait code c (0 trot, 1 lateral-sequence walk) -> coordination gains, each moving
+    linearly between its trot and walk value: w = w_trot + clip(c, 0, 1) (w_walk - w_trot);
+    the diagonal excitation is scaled by clip((fade_to - g) / (fade_to - fade_from), 0, 1),
+    g the speed command's stance gain.
+
+    ``load`` gates the load pathway into liftoff (section 7.1.1: the trot of experiment A
+    needs it, without it the network walks, experiment B); ``diag_exc`` and ``diag_inh``
+    let a leg in swing excite or inhibit its diagonal partner's liftoff (Figs. 5.4-5.5 have
+    the ipsilateral and contralateral inhibition only): excitation pulls diagonal pairs
+    together (trot), inhibition keeps them apart (a four-beat walk).
+    """
+
+    type_name = "command.gait_gains"
+    kind = "math"
+
+    class Params(_P):
+        load_trot: float = Field(1.0, ge=0.0, le=1.0, description="load pathway gain, trot")
+        load_walk: float = Field(0.0, ge=0.0, le=1.0, description="load pathway gain, walk")
+        exc_trot: float = Field(0.0, ge=0.0, le=2.0, description="diagonal excitation, trot")
+        exc_walk: float = Field(0.0, ge=0.0, le=2.0, description="diagonal excitation, walk")
+        inh_trot: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, trot")
+        inh_walk: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, walk")
+        # the diagonal excitation holds the trot under noise + delay at low speed, but pulls
+        # the hind legs ahead above ~0.14 m/s (docs/RESULTS.md): it fades out with speed
+
+        fade_from: float = Field(1.0, ge=0.0, le=2.0,
+                                 description="stance gain above which the excitation fades")
+        fade_to: float = Field(1.25, ge=0.0, le=2.0,
+                               description="stance gain at which the excitation is gone")
+
+    inputs = {"gait": GAIT,
+              "speed_gain": Port(unit="1", range=(0.0, 2.0), default=1.0,
+                                 doc="the stance gain of the speed command")}
+    outputs = {"load": GAIN, "diag_exc": GAIN, "diag_inh": GAIN}
+
+    @staticmethod
+    def output(gait, speed_gain, load_trot, load_walk, exc_trot, exc_walk, inh_trot, inh_walk,
+               fade_from, fade_to):
+        c = min(1.0, max(0.0, gait))
+        fade = min(1.0, max(0.0, (fade_to - speed_gain) / max(fade_to - fade_from, 1e-9)))
+        return (load_trot + c * (load_walk - load_trot),
+                (exc_trot + c * (exc_walk - exc_trot)) * fade,
+                inh_trot + c * (inh_walk - inh_trot))
+
+
+@register
+class GatedUnloading(Block):
+    """Liftoff drive with a gated load pathway: y = mu_PEP (1 - k mu_Load).
+
+    k = 1 is the network of experiment A (mu_PEP AND NOT mu_Load, section 7.1.1; with k = 1
+    the value is bit for bit the product with 1 - mu_Load), k = 0 that of experiment B.
+    """
+
+    type_name = "command.gated_unloading"
+    kind = "math"
+
+    inputs = {"pep": Port(unit="1", range=(0.0, 1.0), doc="mu_PEP"),
+              "load": Port(unit="1", range=(0.0, 1.0), doc="mu_Load"),
+              "gain": Port(unit="1", range=(0.0, 1.0), doc="k, the load pathway's gain")}
+    outputs = {"y": Port(unit="1", range=(0.0, 1.0))}
+
+    @staticmethod
+    def output(pep, load, gain):
+        return pep * (1.0 - gain * load)
