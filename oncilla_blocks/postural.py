@@ -64,9 +64,11 @@ class CorrectiveStepping(Block):
 class TonicReflex(Block):
     """Tonic (roll) reflex on the knee, the lateral counterpart of eq. 5.8, in stance only.
 
-    zeta_TR = -w lambda sin(theta_k - delta), delta = theta_k + s phi, phi the body roll
-    (+ left side up), s = +1 left legs, -1 right legs: left up flexes (shortens) the left,
-    uphill legs and extends the right, downhill ones, in proportion to sin(phi).
+    zeta_TR = -w lambda sin(theta_k - delta), delta = theta_k + s phi_b, phi_b the body roll
+    phi (+ left side up) less a dead band b: phi_b = max(0, phi - b) + min(0, phi + b); s = +1
+    left legs, -1 right legs: left up flexes (shortens) the left, uphill legs and extends the
+    right, downhill ones, in proportion to sin(phi_b). With b = 0 it is eq. 5.8 with roll
+    for pitch; the band keeps the sway of a walk on flat ground (about 1 deg) from driving it.
     """
 
     type_name = "reflex.tonic"
@@ -76,6 +78,7 @@ class TonicReflex(Block):
         w: float = Field(1.0, ge=0.0, le=1.0, description="connection strength (0 = off)")
         rate: float = Field(100.0, ge=0.0, description="lambda_TR [deg/s]")
         side: float = Field(1.0, ge=-1.0, le=1.0, description="+1 left legs, -1 right legs")
+        band: float = Field(0.0, ge=0.0, le=20.0, description="dead band b on |roll| [deg]")
 
     inputs = {"knee": KNEE_PORT, "roll": Port(unit="deg", range=(-10.0, 10.0),
                                               doc="body roll, + left up"),
@@ -83,6 +86,6 @@ class TonicReflex(Block):
     outputs = {"knee_rate": RATE}
 
     @staticmethod
-    def output(knee, roll, stance, w, rate, side):
-        delta = knee + side * roll
+    def output(knee, roll, stance, w, rate, side, band):
+        delta = knee + side * (max(0.0, roll - band) + min(0.0, roll + band))
         return -w * rate * stance * math.sin(math.radians(knee - delta))

@@ -55,7 +55,7 @@ def test_corrective_stepping_keeps_acting_after_leaving_the_aep_until_contact():
 
 @pytest.mark.parametrize("mode", MODES)
 def test_tonic_reflex_flexes_uphill_and_extends_downhill_legs_in_stance(mode):
-    """zeta = -w lambda stance sin(theta_k - delta), delta = theta_k + s roll."""
+    """zeta = -w lambda stance sin(theta_k - delta), delta = theta_k + s roll (no band)."""
     def rate(side, stance, roll=5.0):
         return run_block("reflex.tonic", {"rate": 80.0, "side": side, "w": 0.5},
                          {"knee": 72.0, "roll": roll, "stance": stance},
@@ -66,6 +66,17 @@ def test_tonic_reflex_flexes_uphill_and_extends_downhill_legs_in_stance(mode):
     assert rate(-1.0, 1.0) == pytest.approx(-left_up)       # right, downhill: extends
     assert rate(1.0, 1.0, roll=-5.0) == pytest.approx(-left_up)
     assert rate(1.0, 0.0) == 0.0 and rate(-1.0, 0.0) == 0.0
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_tonic_reflex_dead_band_takes_b_off_the_roll(mode):
+    def rate(roll):
+        return run_block("reflex.tonic", {"rate": 80.0, "band": 2.0},
+                         {"knee": 72.0, "roll": roll, "stance": 1.0}, mode=mode)["knee_rate"][0]
+
+    assert rate(1.5) == 0.0 and rate(-2.0) == 0.0
+    assert rate(5.0) == pytest.approx(80.0 * math.sin(math.radians(3.0)))
+    assert rate(-5.0) == pytest.approx(-80.0 * math.sin(math.radians(3.0)))
 
 
 def test_the_overlays_take_each_legs_side_from_the_base_groups():
