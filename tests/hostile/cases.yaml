@@ -497,7 +497,7 @@
   expect: ["--noise: must be >= 0 and <= 1, got '2'"]
 - name: terrain_unknown
   args: [run, "{graphs}/reflex.yaml", --terrain, moon]
-  expect: ["--terrain: invalid choice: 'moon'"]
+  expect: ["--terrain: unknown terrain 'moon'; choose one of flat, ramp, obstacle"]
 - name: set_terrain_unknown
   args: [run, "{graphs}/reflex.yaml", --set, plant.terrain=moon, --out, "{tmp}/run"]
   expect: ["--set: node 'plant' param 'terrain': Value error, unknown terrain"]
