@@ -250,3 +250,32 @@ def analyze(t: np.ndarray, foot_force: np.ndarray, trunk_pos: np.ndarray, acc: n
     details["window_s"] = [float(t[w][0]), float(t[w][-1])]
     return GaitMetrics(distance, distance / duration, legs, lags, gait_label(lags, duty), d,
                        stab, harm, reward(d, stab, harm, s), details), contact
+
+
+def sliding_stance_sd(t: np.ndarray, foot_force: np.ndarray, window_s: float = 5.0,
+                      step_s: float = 0.5, s: Settings | None = None
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """sd(T_st) in sliding windows: for each window end e (every ``step_s``), the sd of the
+    stance times whose stance began in (e - window_s, e], averaged over the legs (NaN where
+    a leg has fewer than 3 stances there). Returns (window ends, sd [s])."""
+    s = s or Settings()
+    t = np.asarray(t, dtype=float)
+    dt = float(t[1] - t[0])
+    contact = contact_from_force(foot_force, dt, s)
+    ends = np.arange(t[0] + window_s, t[-1] + 1e-9, step_s)
+    per_leg = np.full((len(ends), contact.shape[1]), np.nan)
+    for leg in range(contact.shape[1]):
+        td, lo = edges(contact[:, leg])
+        starts, durations = [], []
+        for a in td:
+            lifts = lo[lo > a]
+            if len(lifts):
+                starts.append(t[a])
+                durations.append((lifts[0] - a) * dt)
+        starts, durations = np.array(starts), np.array(durations)
+        for i, e in enumerate(ends):
+            inside = durations[(starts > e - window_s) & (starts <= e)] if len(starts) else []
+            if len(inside) >= 3:
+                per_leg[i, leg] = float(np.std(inside))
+    with np.errstate(all="ignore"):
+        return ends, np.nanmean(per_leg, axis=1)

@@ -69,6 +69,11 @@ def _ranged(kind=float, lo=None, hi=None, lo_open=False, unit=""):
     return parse
 
 
+def _noise_value(text: str) -> float | str:
+    """--noise: a share 0..1, or a schedule text kept as it is (checked before the run)."""
+    return text if "@" in text else _ranged(float, 0.0, 1.0)(text)
+
+
 def _positive_seconds(hi: float):
     return _ranged(float, 0.0, hi, lo_open=True, unit=" seconds")
 
@@ -193,15 +198,11 @@ def _run_interrupted(args, signal_name: str) -> int:
 
 
 def _cmd_run(args) -> int:
-    from blocks.errors import UserError
-    from blocks.loader import check_delay
+    from blocks.disturb import is_disturbed
 
     from .run import RunOptions, execute
 
-    try:
-        check_delay(args.sensor_delay)
-    except ValueError as exc:
-        raise UserError(str(exc), "--sensor-delay") from None
+    is_disturbed(args.noise, args.sensor_delay)   # a bad value or schedule: one line
     from oncilla_blocks.pushes import check_cli
 
     check_cli(args.terrain, args.push)
@@ -324,6 +325,16 @@ def _cmd_experiment(args) -> int:
     seeds = args.seeds
     out = args.out or f"runs/experiments/{args.name}"
     args.out = out
+    if args.name == "robustness":   # issue 13: studies/robustness_*.yaml, levels bisected
+        from . import robustness
+
+        print(robustness.run_all(Path(out)).read_text())
+        return 0
+    if args.name == "adaptive":   # issue 11: studies/adaptive.yaml, adaptive_switch.yaml
+        from . import adaptive_report
+
+        print(adaptive_report.run_all(Path(out), workers=args.workers).read_text())
+        return 0
     if args.name == "chapter72":   # studies: studies/reflex_conditions, fig7_16, fig7_17
         from . import chapter72
 
@@ -435,10 +446,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="node.param=V, edge_name.weight=V or constant=V; repeatable")
     s.add_argument("--record", action="append", metavar="PATTERN",
                    help="signals to record, e.g. 'psi.*' or '*.psi'; repeatable")
-    s.add_argument("--noise", type=_ranged(float, 0.0, 1.0), default=0.0,
+    s.add_argument("--noise", type=_noise_value, default=0.0,
                    help="white noise on sensors and commands, as a share of each range "
-                        "(0 to 1)")
-    s.add_argument("--sensor-delay", default="0", help="delay from sensors, e.g. 12ms")
+                        "(0 to 1); switched during the run: SHARE@T,..., e.g. 0@0,0.05@30")
+    s.add_argument("--sensor-delay", default="0",
+                   help="delay from sensors, e.g. 12ms; switched: 0@0,12ms@30")
     s.add_argument("--terrain", metavar="NAME",
                    help="flat, ramp, obstacle, step_up, step_down, bars, rough, hole, "
                         "side_slope or friction (oncilla_blocks.terrain.TERRAINS); sizes by "
@@ -488,9 +500,12 @@ def build_parser() -> argparse.ArgumentParser:
         s.set_defaults(fn=fn)
 
     s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
-    s.add_argument("name", choices=("reflex", "hybrid", "chapter72"),
+    s.add_argument("name", choices=("reflex", "hybrid", "chapter72", "robustness", "adaptive"),
                    help="chapter72: the studies of section 7.2 (Figs. 7.16-7.17, Tables "
-                        "7.8-7.12; seeds and duration from the study files)")
+                        "7.8-7.12; seeds and duration from the study files); robustness: "
+                        "the envelope of studies/robustness_*.yaml (in this process, "
+                        "resumed from OUT); adaptive: studies/adaptive.yaml and "
+                        "adaptive_switch.yaml with their figures (resumed from OUT)")
     s.add_argument("--out", help="default runs/experiments/NAME")
     s.add_argument("--duration", type=_positive_seconds(MAX_DURATION_S), default=60.0,
                    help="flat-ground runs (s)")

@@ -20,11 +20,10 @@ import numpy as np
 
 from blocks import Simulator, build, resolve
 from blocks.atomic import write_json, write_npz, write_text
-from blocks.disturb import add_delay, add_noise
+from blocks.disturb import add_delay, add_noise, is_disturbed
 from blocks.loader import apply_overlays, apply_sets, resolved_yaml
 from blocks.plan import unmatched_patterns
 from blocks.profile import profile_of
-from blocks.spec import parse_duration
 
 from .outdir import ensure
 from .signals import deferred
@@ -38,7 +37,7 @@ class RunOptions:
     out: str | None = None
     sets: list[str] = field(default_factory=list)
     record: list[str] = field(default_factory=list)
-    noise: float = 0.0
+    noise: float | str = 0.0   # a share, or a schedule text 'SHARE@T,...'
     sensor_delay: str = "0"
     terrain: str | None = None
     mode: str = "compiled"
@@ -63,7 +62,7 @@ def apply_disturbances(res, noise: float, sensor_delay: str, terrain: str | None
     if terrain:
         _set_on_boundaries(res, "terrain", terrain)
     add_noise(res, noise)
-    if parse_duration(sensor_delay) > 0:
+    if is_disturbed(0.0, sensor_delay)[1]:
         add_delay(res, sensor_delay)
     if pushes:
         from oncilla_blocks.pushes import splice_pushes

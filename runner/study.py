@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from blocks.errors import GraphError, Problem, UserError, suggest
 from blocks.loader import _line_of
@@ -57,8 +57,10 @@ class _Strict(BaseModel):
 class Condition(_Strict):
     """Disturbances of one named condition."""
 
-    noise: float = Field(0.0, ge=0.0, le=1.0, description="noise, share of each port range")
-    sensor_delay: str = Field("0", description="delay from sensors, e.g. 12ms")
+    noise: float | str = Field(0.0, description="noise, share of each port range (0 to 1), "
+                                                "or switched: 'SHARE@T,...'")
+    sensor_delay: str = Field("0", description="delay from sensors, e.g. 12ms, or switched: "
+                                               "'0@0,12ms@30'")
     terrain: str | None = Field(None, description="terrain of the plant (its 'terrain' param)")
     sets: list[str] = Field(default_factory=list,
                             description="--set overrides for the graphs that have the node")
@@ -70,6 +72,16 @@ class Condition(_Strict):
     @classmethod
     def _delay_text(cls, v):
         return str(v) if isinstance(v, int | float) and not isinstance(v, bool) else v
+
+    @model_validator(mode="after")
+    def _disturbances(self):
+        from blocks.disturb import is_disturbed
+
+        try:
+            is_disturbed(self.noise, self.sensor_delay)
+        except UserError as exc:
+            raise ValueError(exc.message) from None
+        return self
 
 
 class Keep(_Strict):
@@ -165,7 +177,7 @@ class Job:
     seed: int
     point: tuple                # ((axis, value), ...) in grid order
     sets: tuple[str, ...]       # every --set, condition's included
-    noise: float
+    noise: float | str
     sensor_delay: str
     terrain: str | None
     duration: float

@@ -200,6 +200,35 @@ def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain():
                                    rtol=1e-6, err_msg=mode)
 
 
+def test_adaptive_phase_ignores_contact_chatter_within_a_stance():
+    """Dips of 5 ms to 0 N inside each 0.5 s stance are not steps: omega still goes to
+    margin 2 pi / T by (1 - gain) per cycle, T the 0.8 s cycle."""
+    from blocks import build
+    from blocks.loader import Resolved
+    from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
+
+    period, gain, margin, w0 = 0.8, 0.3, 1.1, 2 * math.pi
+    times, values = [], []
+    for k in range(10):
+        t0 = 0.1 + k * period
+        for dt, v in ((0.0, 10.0), (0.2, 0.0), (0.205, 10.0), (0.5, 0.0)):
+            times.append(t0 + dt)
+            values.append(v)
+    nodes = {"load": NodeSpec(type="schedule", params={"times": [0.0, *times],
+                                                       "values": [0.0, *values]}),
+             "dut": NodeSpec(type="cpg.adaptive_phase",
+                             params={"gain": gain, "margin": margin, "omega0": w0})}
+    edges = [EdgeSpec(**{"from": "load.y", "to": "dut.grf"})]
+    graph = build(Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<test>"))
+    omega = Simulator(graph, record=["dut.omega"]).run(8.0).traces["dut.omega"].ravel()
+    values = [omega[0]] + [b for a, b in zip(omega[:-1], omega[1:], strict=True) if b != a]
+    target = margin * TWO_PI / period
+    k = np.arange(len(values))
+    assert len(values) == 10   # the start value and one update per cycle after the first
+    # onsets fall on 1 ms steps of float times: a period may read 0.799 or 0.801 s
+    np.testing.assert_allclose(values, target + (w0 - target) * (1 - gain) ** k, rtol=2e-3)
+
+
 def test_blend_confidence_scales_the_share():
     out = run_block("cpg.blend", {"share": 0.6, "start": 0.0},
                     {"reflex": 1.0, "cpg": 0.0, "confidence": 0.5})

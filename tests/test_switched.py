@@ -69,3 +69,17 @@ def test_a_bad_schedule_is_one_line_and_exit_2(tmp_path, capsys, option, text, s
     err = capsys.readouterr().err.strip()
     assert code == 2 and says in err and len(err.splitlines()) == 1, err
     assert not (tmp_path / "r" / "traces.npz").exists()
+
+
+def test_a_study_condition_with_a_bad_schedule_is_rejected_at_its_line(tmp_path):
+    from blocks.errors import GraphError
+    from runner.study import load_study
+
+    study = tmp_path / "s.yaml"
+    study.write_text("graphs: {reflex: ../graphs/reflex.yaml}\nduration: 1\nconditions:\n"
+                     "  switched: {noise: '0.05@x'}\n")
+    (tmp_path / "graphs").mkdir()
+    with pytest.raises(GraphError) as exc:
+        load_study(study)
+    text = str(exc.value)
+    assert "s.yaml:4" in text and "VALUE@TIME" in text, text
