@@ -12,8 +12,9 @@ Merge rules for a file that ``extends:`` a base:
   base edge with the same ``from``/``to``; any other edge is added (so two edges of one file
   may share a from/to pair, e.g. through different lane maps).
 
-An overlay (``--overlay FILE``, a study's ``overlays:``) is a graph file without ``extends:``
-merged by the same rules onto any resolved graph (``apply_overlays``), before --set.
+An overlay (``--overlay FILE``, a study's or a graph file's ``overlays:``) is a graph file
+without ``extends:`` merged by the same rules onto any resolved graph (``apply_overlays``),
+before --set; a graph file's overlays go onto its base before the file's own content.
 """
 
 from __future__ import annotations
@@ -273,9 +274,11 @@ def resolve(path: str | Path, sets: list[str] | None = None,
         if why:
             raise GraphError([Problem(file, _where_of(raw, "extends"), why)])
         res = resolve(base_path, None, (*_chain, real))
+        apply_overlays(res, [real.parent / o for o in spec.overlays],
+                       f"{file}:{_where_of(raw, 'overlays')}")
         _overlay(res, spec, raw, file)
     else:
-        res = Resolved(spec=spec.model_copy(update={"extends": None}), file=file)
+        res = Resolved(spec=spec.model_copy(update={"extends": None, "overlays": []}), file=file)
         for name in spec.constants:
             res.const_where[name] = (file, _where_of(raw, "constants", name))
         if "dt" in spec.model_fields_set:
@@ -290,9 +293,10 @@ def resolve(path: str | Path, sets: list[str] | None = None,
         problems = [Problem(file, _where_of(raw, "nodes", nid), f"node '{nid}': null removes a "
                                                                 "base node, but there is no base")
                     for nid, n in spec.nodes.items() if n is None]
-        if spec.remove_edges:
-            problems.append(Problem(file, _where_of(raw, "remove_edges"),
-                                    "remove_edges needs a base graph ('extends:')"))
+        for key in ("remove_edges", "overlays"):
+            if getattr(spec, key):
+                problems.append(Problem(file, _where_of(raw, key),
+                                        f"{key} needs a base graph ('extends:')"))
         if problems:
             raise GraphError(problems)
         res.spec.nodes = {k: v for k, v in spec.nodes.items() if v is not None}
@@ -498,6 +502,6 @@ def apply_sets(res: Resolved, sets: list[str]) -> None:
 
 def resolved_yaml(res: Resolved) -> str:
     """The resolved graph as YAML, as written to a run folder."""
-    data = res.spec.model_dump(by_alias=True, exclude={"extends", "remove_edges"},
+    data = res.spec.model_dump(by_alias=True, exclude={"extends", "remove_edges", "overlays"},
                                exclude_defaults=False)
     return yaml.safe_dump(data, sort_keys=False)

@@ -75,6 +75,9 @@ class GraphSpec(_Strict):
     """A whole graph file, after ``extends`` is resolved."""
 
     extends: str | None = Field(None, description="base graph file, relative to this one")
+    overlays: list[str] = Field(default_factory=list,
+                                description="overlay files merged onto the base before this "
+                                            "file, relative to this one (needs extends)")
     requires: list[str] = Field(default_factory=list,
                                 description="plugins (block modules) this graph needs; a graph "
                                             "never imports code, the user passes --plugin")

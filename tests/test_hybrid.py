@@ -233,3 +233,20 @@ def test_blend_confidence_scales_the_share():
     out = run_block("cpg.blend", {"share": 0.6, "start": 0.0},
                     {"reflex": 1.0, "cpg": 0.0, "confidence": 0.5})
     assert out["psi"][0] == pytest.approx(1.0 - 0.6 * 0.5)
+
+
+def test_a_graph_file_overlay_equals_the_command_line_overlay(tmp_path, capsys):
+    """graphs/hybrid/adaptive.yaml (model 11 + overlays: [adaptive]) is model 11 with
+    --overlay graphs/overlays/adaptive.yaml; overlays without a base are refused at the line."""
+    from blocks.loader import apply_overlays, resolve
+    from runner.cli import main
+
+    a = resolve("graphs/hybrid/adaptive.yaml").spec
+    b = apply_overlays(resolve("graphs/hybrid/model11.yaml"),
+                       ["graphs/overlays/adaptive.yaml"]).spec
+    assert a.nodes == b.nodes and [e.model_dump() for e in a.edges] == \
+        [e.model_dump() for e in b.edges] and a.roles == b.roles
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("description: x\noverlays: [../graphs/overlays/adaptive.yaml]\n")
+    assert main(["validate", str(bad)]) == 2
+    assert f"{bad}:2: overlays needs a base graph" in capsys.readouterr().err

@@ -1,0 +1,33 @@
+# Overlay: makes any hybrid model (graphs/hybrid/model01..11.yaml) adaptive (beyond the
+# thesis): a rhythm and a map that adapt while walking, no passive run, no predictor file.
+#   blocks run graphs/hybrid/model04.yaml --overlay graphs/overlays/adaptive.yaml
+# The oscillator's omega follows the step period and its sigma the stance load
+# (cpg.adaptive_phase); the predictor learns the four reflex motoneurons per phase bin as the
+# robot walks (cpg.adaptive_predictor), and each blend hands over as the map's confidence
+# grows. graphs/hybrid/adaptive.yaml is model 11 with this overlay.
+nodes:
+  cpg: null          # the file-driven oscillator and predictor give way (with their edges)
+  predictor: null
+  # ratio 0.8 (sigma = 0.8 omega / load; the file-driven cpg uses 0.95): under noise sd(T_st)
+  # 10.0 vs 10.1 ms, under noise + delay 11.8 vs 13.0 ms (seeds 0-4, 64 bins)
+  rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {ratio: 0.8}}
+  # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms)
+  learned: {type: cpg.adaptive_predictor, lanes: legs, params: {bins: 64, rate: 0.02}}
+edges:
+  - {from: plant.foot_force, to: rhythm.grf}
+  - {from: rhythm.phase, to: learned.phase}
+  - {from: stance.psi, to: learned.stance}
+  - {from: swing.psi, to: learned.swing}
+  - {from: touchdown.psi, to: learned.touchdown}
+  - {from: liftoff.psi, to: learned.liftoff}
+  - {from: learned.stance, to: blend_stance.cpg}
+  - {from: learned.swing, to: blend_swing.cpg}
+  - {from: learned.touchdown, to: blend_touchdown.cpg}
+  - {from: learned.liftoff, to: blend_liftoff.cpg}
+  - {from: learned.confidence, to: blend_stance.confidence}
+  - {from: learned.confidence, to: blend_swing.confidence}
+  - {from: learned.confidence, to: blend_touchdown.confidence}
+  - {from: learned.confidence, to: blend_liftoff.confidence}
+roles: {cpg_phase: rhythm.phase, predicted_stance: learned.stance,
+        predicted_swing: learned.swing, predicted_touchdown: learned.touchdown,
+        predicted_liftoff: learned.liftoff}
