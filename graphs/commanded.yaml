@@ -11,7 +11,7 @@ nodes:
   speed: {type: schedule, params: {times: [0.0], values: [0.1234]}}   # [m/s]
   gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk
   speed_gains: {type: command.speed_gains}
-  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15}}
+  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4}}
   # the load pathway into liftoff, gated by the gait (k = 1 is experiment A's product)
   pep_unloaded: null
   unloading: {type: command.gated_unloading, lanes: legs}
@@ -22,7 +22,8 @@ edges:
   - {from: speed.y, to: speed_gains.speed}
   - {from: speed_gains.stance, to: hip.stance_gain}
   - {from: speed_gains.swing, to: hip.swing_gain}
-  - {from: speed_gains.stance, to: gait_gains.speed_gain}
+  - {from: speed.y, to: gait_gains.speed}
+  - {from: gait_gains.scale, to: speed_gains.scale}
   - {from: gait.y, to: gait_gains.gait}
   - {from: mu_pep.mu, to: unloading.pep}
   - {from: mu_load.mu, to: unloading.load}

@@ -29,8 +29,9 @@ class SpeedGains(Block):
     """Speed command v -> gains on the hip's stance and swing rates, from the plant's
     measured speed map v = v0 + (v_ref - v0) g (eq. 5.12 with alpha_h g: a leg in stance
     turns at alpha_h g, so the trunk moves at about alpha_h g times the leg length):
-    g = clip((v - v0) / (v_ref - v0), g_min, g_max); the swing speeds up with the stance
-    above v_ref and keeps its rate below: swing = max(1, g).
+    g = clip(s (v - v0) / (v_ref - v0), g_min, g_max), s the gait's stride factor (input
+    ``scale``, default 1); the swing speeds up with the stance above v_ref and keeps its rate
+    below: swing = max(1, g).
     """
 
     type_name = "command.speed_gains"
@@ -45,12 +46,14 @@ class SpeedGains(Block):
         g_min: float = Field(0.2, ge=0.0, le=1.0, description="lowest gain")
         g_max: float = Field(1.8, ge=1.0, le=2.0, description="highest gain")
 
-    inputs = {"speed": SPEED}
+    inputs = {"speed": SPEED,
+              "scale": Port(unit="1", range=(0.5, 1.5), default=1.0,
+                            doc="the gait's stride factor (command.gait_gains)")}
     outputs = {"stance": GAIN, "swing": GAIN}
 
     @staticmethod
-    def output(speed, v_ref, v0, g_min, g_max):
-        g = min(g_max, max(g_min, (speed - v0) / (v_ref - v0)))
+    def output(speed, scale, v_ref, v0, g_min, g_max):
+        g = min(g_max, max(g_min, scale * (speed - v0) / (v_ref - v0)))
         return g, max(1.0, g)
 
 
@@ -80,14 +83,15 @@ class OmegaGain(Block):
 class GaitGains(Block):
     """Gait code c (0 trot, 1 lateral-sequence walk) -> coordination gains, each moving
     linearly between its trot and walk value: w = w_trot + clip(c, 0, 1) (w_walk - w_trot);
-    the diagonal excitation is scaled by clip((fade_to - g) / (fade_to - fade_from), 0, 1),
-    g the speed command's stance gain.
+    the diagonal excitation is scaled by clip((fade_to - v) / (fade_to - fade_from), 0, 1),
+    v the speed command.
 
     ``load`` gates the load pathway into liftoff (section 7.1.1: the trot of experiment A
     needs it, without it the network walks, experiment B); ``diag_exc`` and ``diag_inh``
     let a leg in swing excite or inhibit its diagonal partner's liftoff (Figs. 5.4-5.5 have
     the ipsilateral and contralateral inhibition only): excitation pulls diagonal pairs
-    together (trot), inhibition keeps them apart (a four-beat walk).
+    together (trot), inhibition keeps them apart (a four-beat walk). ``scale`` is the
+    stride factor command.speed_gains applies: the walk covers less ground per hip sweep.
     """
 
     type_name = "command.gait_gains"
@@ -103,24 +107,29 @@ class GaitGains(Block):
         # the diagonal excitation holds the trot under noise + delay at low speed, but pulls
         # the hind legs ahead above ~0.14 m/s (docs/RESULTS.md): it fades out with speed
 
-        fade_from: float = Field(1.0, ge=0.0, le=2.0,
-                                 description="stance gain above which the excitation fades")
-        fade_to: float = Field(1.25, ge=0.0, le=2.0,
-                               description="stance gain at which the excitation is gone")
+        fade_from: float = Field(0.123, ge=0.0, le=0.5,
+                                 description="speed above which the excitation fades [m/s]")
+        fade_to: float = Field(0.153, ge=0.0, le=0.5,
+                               description="speed at which the excitation is gone [m/s]")
+        # graphs/commanded.yaml at 0.10 m/s, seeds 0-4: the walk made 0.0923 m/s clean where
+        # the trot made 0.1014 (docs/RESULTS.md, "Descending commands")
+        scale_trot: float = Field(1.0, ge=0.5, le=1.5, description="stride factor, trot")
+        scale_walk: float = Field(1.08, ge=0.5, le=1.5, description="stride factor, walk")
 
     inputs = {"gait": GAIT,
-              "speed_gain": Port(unit="1", range=(0.0, 2.0), default=1.0,
-                                 doc="the stance gain of the speed command")}
-    outputs = {"load": GAIN, "diag_exc": GAIN, "diag_inh": GAIN}
+              "speed": Port(unit="m/s", range=(0.0, 0.3), default=0.1234,
+                            doc="the speed command")}
+    outputs = {"load": GAIN, "diag_exc": GAIN, "diag_inh": GAIN, "scale": GAIN}
 
     @staticmethod
-    def output(gait, speed_gain, load_trot, load_walk, exc_trot, exc_walk, inh_trot, inh_walk,
-               fade_from, fade_to):
+    def output(gait, speed, load_trot, load_walk, exc_trot, exc_walk, inh_trot, inh_walk,
+               fade_from, fade_to, scale_trot, scale_walk):
         c = min(1.0, max(0.0, gait))
-        fade = min(1.0, max(0.0, (fade_to - speed_gain) / max(fade_to - fade_from, 1e-9)))
+        fade = min(1.0, max(0.0, (fade_to - speed) / max(fade_to - fade_from, 1e-9)))
         return (load_trot + c * (load_walk - load_trot),
                 (exc_trot + c * (exc_walk - exc_trot)) * fade,
-                inh_trot + c * (inh_walk - inh_trot))
+                inh_trot + c * (inh_walk - inh_trot),
+                scale_trot + c * (scale_walk - scale_trot))
 
 
 @register

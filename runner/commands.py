@@ -2,6 +2,8 @@
 speed and the gait per window, and draw the two figures of docs/img/.
 
     python -m runner.commands figures [--out docs/img]   # the two PNGs (seed 0, clean)
+    python -m runner.commands transitions [--seeds 5]    # step settling and gait switches
+    python -m runner.commands table RESULTS.csv [--axis speed|gait]   # a study as a table
     python -m runner.commands check GRAPH [--set K=V ...] [--duration S] [--seed N]
                                         [--noise X] [--sensor-delay D] [--window S]
 """
@@ -104,29 +106,33 @@ def lag_error(lags: dict[str, float], gait: str) -> float:
 
 
 def settle_time(run: Run, t_cmd: float, target: float, tol: float = 0.1,
-                width: float = 2.0, hold: float = 5.0) -> float:
-    """Seconds after t_cmd until the speed over the last ``width`` s stays within tol of
-    target for ``hold`` s (inf if never): the trailing window starts after the command."""
+                width: float = 2.0, until: float | None = None) -> float:
+    """Seconds after t_cmd until the speed over the last ``width`` s (two strides) enters
+    tol x target around ``target`` and stays there until ``until`` (default the end; inf if
+    never). The trailing window starts after the command, so the least is ``width``."""
     v = moving_speed(run, width)
-    ok = np.abs(v - target) <= tol * target
-    t_end = run.t[-1]
-    for i in np.where((run.t >= t_cmd + width) & ok)[0]:
-        j = np.searchsorted(run.t, min(run.t[i] + hold, t_end))
-        if ok[i:j + 1].all():
-            return float(run.t[i] - t_cmd)
-    return math.inf
+    end = run.t[-1] if until is None else until
+    w = (run.t >= t_cmd + width) & (run.t <= end)
+    bad = np.where(w & (np.abs(v - target) > tol * target))[0]
+    first = np.where(w)[0][0]
+    if len(bad) == 0:
+        return float(run.t[first] - t_cmd)
+    if bad[-1] + 1 >= len(run.t) or run.t[bad[-1] + 1] > end:
+        return math.inf
+    return float(run.t[bad[-1] + 1] - t_cmd)
 
 
 def switch_time(run: Run, t_cmd: float, gait: str, width: float = 3.0, step: float = 0.25,
                 until: float | None = None) -> float:
-    """Seconds after t_cmd until the gait in a sliding window of ``width`` s carries the
-    label of ``gait`` and stays so until ``until`` (the next command; inf if never)."""
+    """Seconds after t_cmd until a sliding window of ``width`` s carries the label of
+    ``gait``, provided the whole rest (to ``until``, the next command) carries it too (inf
+    otherwise): short windows flicker at the labels' 0.1-cycle tolerance under noise."""
     end = run.t[-1] if until is None else until
-    starts = np.arange(t_cmd, end - width + 1e-9, step)
-    good = [gait_over(run, a, a + width)[0] in LABELS[gait] for a in starts]
-    for k in range(len(starts)):
-        if all(good[k:]):
-            return float(starts[k] + width - t_cmd)
+    for a in np.arange(t_cmd, end - width + 1e-9, step):
+        if gait_over(run, a, a + width)[0] in LABELS[gait]:
+            done = a + width
+            rest = gait_over(run, done, end)[0] if end - done >= width else "none"
+            return float(done - t_cmd) if rest in LABELS[gait] else math.inf
     return math.inf
 
 
@@ -152,9 +158,10 @@ def figure_speed(run: Run, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def figure_gait(run: Run, path: Path, title: str, width: float = 3.0) -> None:
+def figure_gait(run: Run, path: Path, title: str, width: float = 3.0,
+                span: tuple[float, float] | None = None) -> None:
     """Stance bars per leg (Hildebrand's footfall diagram), the gait command and the label of
-    each window."""
+    each window, over ``span`` (default the whole run)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -170,7 +177,8 @@ def figure_gait(run: Run, path: Path, title: str, width: float = 3.0) -> None:
             lo = np.r_[lo, len(c) - 1]
         ax.broken_barh([(run.t[a], run.t[b] - run.t[a]) for a, b in zip(td, lo, strict=False)],
                        (row - 0.35, 0.7), color="0.3")
-    for a in np.arange(0.0, run.t[-1] - width + 1e-9, width):
+    lo_t, hi_t = span or (0.0, float(run.t[-1]))
+    for a in np.arange(lo_t, hi_t - width + 1e-9, width):
         label = gait_over(run, a, a + width)[0]
         short = {"walking trot": "w. trot", "lateral-sequence walk": "LS walk",
                  "diagonal-sequence walk": "DS walk"}.get(label, label)
@@ -182,6 +190,7 @@ def figure_gait(run: Run, path: Path, title: str, width: float = 3.0) -> None:
             ax.axvline(run.t[i], color="tab:red", lw=1.5)
             ax.text(run.t[i], -0.95, f"-> {GAIT_CODES.get(float(run.gait_cmd[i]), '?')}",
                     color="tab:red", fontsize=8)
+    ax.set_xlim(lo_t, hi_t)
     ax.set_yticks(range(4), order)
     ax.set_ylim(-1.1, 4.1)
     ax.set_xlabel("t [s]  (bars: stance; label: Hildebrand gait of each 3 s window)")
@@ -191,11 +200,92 @@ def figure_gait(run: Run, path: Path, title: str, width: float = 3.0) -> None:
     plt.close(fig)
 
 
+# the demo: a speed profile (stepped and ramped) and a gait change, in one run
+DEMO = ["speed.times=[0,10,16,26,26,44]", "speed.values=[0.08,0.08,0.15,0.15,0.10,0.10]",
+        "speed.ramp=true", "gait.times=[0,32,44]", "gait.values=[0,1,0]"]
+DEMO_S = 56.0
+STEP = ["speed.times=[0,15]", "speed.values=[{a},{b}]"]
+SWITCH = ["speed.values=[0.10]", "gait.times=[0,10,25]", "gait.values=[0,1,0]"]
+CONDITIONS = {"clean": (0.0, "0"), "noise + delay": (0.05, "12ms")}
+
+
+def transitions(graph: str, seeds: list[int]) -> list[str]:
+    """Markdown rows: settling after speed steps, completion of trot -> walk -> trot."""
+    rows = ["| condition | seed | 0.08 -> 0.14: to command (s) | to final (s) | final error "
+            "(%) | 0.14 -> 0.08: to command (s) | to final (s) | final error (%) "
+            "| trot -> walk (s) | walk -> trot (s) | falls |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for cond, (noise, delay) in CONDITIONS.items():
+        for seed in seeds:
+            cells, falls = [], 0
+            for a, b in ((0.08, 0.14), (0.14, 0.08)):
+                sets = [x.format(a=a, b=b) for x in STEP]
+                run = simulate(graph, sets, 30.0, seed, noise, delay)
+                falls += run.status == "fell"
+                final = speed_over(run, 20.0, 30.0)
+                cells += [settle_time(run, 15.0, b), settle_time(run, 15.0, final),
+                          100.0 * (final / b - 1.0)]
+            run = simulate(graph, SWITCH, 40.0, seed, noise, delay)
+            falls += run.status == "fell"
+            cells += [switch_time(run, 10.0, "walk", until=25.0), switch_time(run, 25.0, "trot")]
+            rows.append(f"| {cond} | {seed} | " + " | ".join(f"{c:.1f}" for c in cells)
+                        + f" | {falls} |")
+    return rows
+
+
+def figures(out: Path, graph: str = "graphs/commanded.yaml") -> int:
+    run = simulate(graph, DEMO, DEMO_S)
+    figure_speed(run, out / "commands_speed.png",
+                 f"{graph}: commanded against measured speed (seed 0, clean; trot, walk "
+                 "from 32 s, trot from 44 s)")
+    figure_gait(run, out / "commands_gait.png",
+                f"{graph}: stepping across the gait commands (seed 0, clean)",
+                span=(26.0, 53.0))
+    print(f"{run.status}; wrote {out / 'commands_speed.png'}, {out / 'commands_gait.png'}")
+    return 0
+
+
+def study_table(results: Path, axis: str) -> list[str]:
+    """Markdown rows from a sweep's results.csv: per condition and case, falls, the measured
+    speed (mean and range over seeds), its worst error against the command (cases named by
+    the speed) or the gait's worst lag error (cases named trot / walk), and the labels."""
+    import csv
+
+    with Path(results).open() as f:
+        rows = list(csv.DictReader(f))
+    out = ["| condition | command | runs | falls | speed (m/s) mean [min, max] | worst error "
+           "| gaits |", "|---|---|---|---|---|---|---|"]
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["condition"], r[axis]), []).append(r)
+    for (cond, case), rs in sorted(groups.items()):
+        v = [float(r["speed_mps"]) for r in rs if r["speed_mps"]]
+        falls = sum(float(r["fell"] or 0) for r in rs)
+        labels = sorted({r["gait"] for r in rs})
+        if case in PATTERNS:
+            err = max(lag_error({k: float(r[f"lag.{k}"]) for k in PATTERNS[case]}, case)
+                      for r in rs)
+            worst = f"lags {err:.3f} cycle"
+        else:
+            err = max(abs(x / float(case) - 1.0) for x in v)
+            worst = f"{100 * err:.1f} %"
+        out.append(f"| {cond} | {case} | {len(rs)} | {falls:.0f} | {np.mean(v):.4f} "
+                   f"[{min(v):.4f}, {max(v):.4f}] | {worst} | {', '.join(labels)} |")
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m runner.commands")
     sub = p.add_subparsers(dest="cmd", required=True)
     f = sub.add_parser("figures")
     f.add_argument("--out", default="docs/img")
+    f.add_argument("--graph", default="graphs/commanded.yaml")
+    tr = sub.add_parser("transitions")
+    tr.add_argument("--graph", default="graphs/commanded.yaml")
+    tr.add_argument("--seeds", type=int, default=5, help="seeds 0 .. N-1")
+    tb = sub.add_parser("table")
+    tb.add_argument("results", help="a sweep's results.csv")
+    tb.add_argument("--axis", default="speed", help="the grid axis: speed or gait")
     c = sub.add_parser("check")
     c.add_argument("graph")
     c.add_argument("--set", action="append", default=[])
@@ -216,13 +306,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{s:5.1f}-{s + a.window:5.1f} s  v {speed_over(run, s, s + a.window):.3f}"
                   f"{cmd}  {label:22s} duty {duty:.2f} lags {lag}")
         return 0
+    if a.cmd == "table":
+        print("\n".join(study_table(Path(a.results), a.axis)))
+        return 0
+    if a.cmd == "transitions":
+        print("\n".join(transitions(a.graph, list(range(a.seeds)))))
+        return 0
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    return figures(out)
-
-
-def figures(out: Path) -> int:
-    raise NotImplementedError
+    return figures(out, a.graph)
 
 
 if __name__ == "__main__":

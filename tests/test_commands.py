@@ -23,6 +23,9 @@ def test_speed_gains_invert_the_affine_speed_map(v, mode):
     p = {"v_ref": 0.1234, "v0": 0.0058, "g_min": 0.2, "g_max": 1.8}
     out = run_block("command.speed_gains", p, {"speed": v}, mode=mode)
     g = min(1.8, max(0.2, (v - 0.0058) / (0.1234 - 0.0058)))
+    scaled = run_block("command.speed_gains", p, {"speed": v, "scale": 1.08}, mode=mode)
+    assert scaled["stance"][0] == pytest.approx(min(1.8, max(0.2, 1.08 * (v - 0.0058)
+                                                             / (0.1234 - 0.0058))), abs=1e-15)
     assert out["stance"][0] == pytest.approx(g, abs=1e-15)
     assert out["swing"][0] == pytest.approx(max(1.0, g), abs=1e-15)
     if v == 0.1234:
@@ -39,18 +42,19 @@ def test_omega_gain_follows_the_step_period(g, mode):
 
 
 @pytest.mark.parametrize("mode", MODES)
-@pytest.mark.parametrize("code,speed_gain", [(0.0, 1.0), (1.0, 1.0), (0.25, 1.1), (-1.0, 0.5),
-                                             (2.0, 1.5)])
-def test_gait_gains_interpolate_and_fade(code, speed_gain, mode):
+@pytest.mark.parametrize("code,speed", [(0.0, 0.1), (1.0, 0.13), (0.25, 0.14), (-1.0, 0.05),
+                                        (2.0, 0.2)])
+def test_gait_gains_interpolate_and_fade(code, speed, mode):
     p = {"load_trot": 1.0, "load_walk": 0.0, "exc_trot": 0.15, "exc_walk": 0.05,
-         "inh_trot": 0.0, "inh_walk": 0.8, "fade_from": 1.0, "fade_to": 1.25}
-    out = run_block("command.gait_gains", p, {"gait": code, "speed_gain": speed_gain},
-                    mode=mode)
+         "inh_trot": 0.0, "inh_walk": 0.8, "fade_from": 0.123, "fade_to": 0.153,
+         "scale_trot": 1.0, "scale_walk": 1.08}
+    out = run_block("command.gait_gains", p, {"gait": code, "speed": speed}, mode=mode)
     c = min(1.0, max(0.0, code))
-    fade = min(1.0, max(0.0, (1.25 - speed_gain) / 0.25))
+    fade = min(1.0, max(0.0, (0.153 - speed) / 0.03))
     assert out["load"][0] == pytest.approx(1.0 - c, abs=1e-15)
     assert out["diag_exc"][0] == pytest.approx((0.15 - 0.1 * c) * fade, abs=1e-15)
     assert out["diag_inh"][0] == pytest.approx(0.8 * c, abs=1e-15)
+    assert out["scale"][0] == pytest.approx(1.0 + 0.08 * c, abs=1e-15)
 
 
 @pytest.mark.parametrize("mode", MODES)

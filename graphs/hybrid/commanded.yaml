@@ -10,7 +10,7 @@ nodes:
   speed: {type: schedule, params: {times: [0.0], values: [0.1234]}}   # [m/s]
   gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk
   speed_gains: {type: command.speed_gains}
-  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15}}
+  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4}}
   omega_gain:  {type: command.omega_gain}
   pep_unloaded: null
   unloading: {type: command.gated_unloading, lanes: legs}
@@ -20,7 +20,8 @@ edges:
   - {from: speed.y, to: speed_gains.speed}
   - {from: speed_gains.stance, to: hip.stance_gain}
   - {from: speed_gains.swing, to: hip.swing_gain}
-  - {from: speed_gains.stance, to: gait_gains.speed_gain}
+  - {from: speed.y, to: gait_gains.speed}
+  - {from: gait_gains.scale, to: speed_gains.scale}
   - {from: speed_gains.stance, to: omega_gain.gain}
   - {from: omega_gain.omega_gain, to: cpg.omega_gain}
   - {from: gait.y, to: gait_gains.gait}
