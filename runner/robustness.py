@@ -47,6 +47,15 @@ def survived(row: dict) -> bool:
             and progress >= MIN_PROGRESS_M and drift < MAX_DRIFT_M)
 
 
+def failure(row: dict) -> str:
+    """Why a run does not count: fell, error, stuck (< 1 m past the feature) or drift."""
+    if row.get("status") != "completed":
+        return str(row.get("status"))
+    if row.get("progress_m") is None or row["progress_m"] < MIN_PROGRESS_M:
+        return "stuck"
+    return "drift" if row.get("y_drift_m") is None or row["y_drift_m"] >= MAX_DRIFT_M else ""
+
+
 def feature_of(job: Job) -> tuple[str, float]:
     """(feature, level) of a job: the `feature` axis 'NAME=LEVEL', or a push's impulse."""
     point = dict(job.point)
@@ -81,7 +90,8 @@ def groups(study: Study) -> list[Group]:
     return list(out.values())
 
 
-def _level_passes(jobs: list[Job], done: dict[str, dict], out: Path, log) -> bool:
+def _level_fails(jobs: list[Job], done: dict[str, dict], out: Path, log) -> str:
+    """'' when every seed survives, else why the first seed that did not failed."""
     for job in jobs:
         row = done.get(job.key)
         if row is None:
@@ -90,8 +100,8 @@ def _level_passes(jobs: list[Job], done: dict[str, dict], out: Path, log) -> boo
             done[job.key] = row
             log(row)
         if not survived(row):
-            return False
-    return True
+            return f"{failure(row)}, seed {job.seed}"
+    return ""
 
 
 def search(group: Group, done: dict[str, dict], out: Path, log) -> dict:
@@ -100,12 +110,13 @@ def search(group: Group, done: dict[str, dict], out: Path, log) -> dict:
     tested = {}
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        ok = _level_passes(group.jobs[group.levels[mid]], done, out, log)
-        tested[group.levels[mid]] = ok
-        lo, hi = (mid, hi) if ok else (lo, mid)
+        why = _level_fails(group.jobs[group.levels[mid]], done, out, log)
+        tested[group.levels[mid]] = why or "ok"
+        lo, hi = (lo, mid) if why else (mid, hi)
     return {"graph": group.graph, "condition": group.condition, "feature": group.feature,
             "levels": group.levels, "tested": tested,
             "largest": group.levels[lo] if lo >= 0 else None,
+            "failed_next": tested.get(group.levels[hi]) if hi < len(group.levels) else None,
             "seeds": len(group.jobs[group.levels[0]])}
 
 
@@ -135,12 +146,20 @@ def run_all(out: Path, studies=STUDIES, resume: bool = True) -> Path:
     return summary
 
 
-def _cell(r: dict) -> str:
+def _cell(r: dict, why: bool = False) -> str:
+    """'4 cm', '>= 6 cm' (the hardest level passed) or '< 2' (none); with ``why``, the
+    next level's failure, e.g. '4 cm (6: drift, seed 2)'."""
     unit = FEATURES.get(r["feature"], ("", "", False))[1]
     if r["largest"] is None:
-        return f"< {r['levels'][0]:g}"
-    top = r["largest"] == r["levels"][-1]
-    return f"{'>= ' if top else ''}{r['largest']:g}{(' ' + unit) if unit else ''}"
+        text = f"< {r['levels'][0]:g}"
+    else:
+        top = r["largest"] == r["levels"][-1]
+        text = f"{'>= ' if top else ''}{r['largest']:g}{(' ' + unit) if unit else ''}"
+    nxt = r.get("failed_next")
+    if why and nxt:
+        i = r["levels"].index(r["largest"]) + 1 if r["largest"] is not None else 0
+        text += f" ({r['levels'][i]:g}: {nxt})"
+    return text
 
 
 def table(results: list[dict]) -> str:
@@ -155,7 +174,7 @@ def table(results: list[dict]) -> str:
     for f in feats:
         levels = next(r["levels"] for r in results if r["feature"] == f)
         label = f"{FEATURES[f][0]} ({', '.join(f'{v:g}' for v in levels)})"
-        cells = [_cell(by[(f, g, c)]) if (f, g, c) in by else "" for g, c in cols]
+        cells = [_cell(by[(f, g, c)], why=True) if (f, g, c) in by else "" for g, c in cols]
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {PUBLISHED.get(f, '')} |\n")
     return "".join(lines)
 

@@ -63,7 +63,7 @@ def test_one_failing_seed_fails_its_level_and_resume_reruns_nothing(study, tmp_p
     fake, calls = _fake(6, bad_seed=2)
     monkeypatch.setattr(robustness, "run_job", fake)
     summary = robustness.run_all(tmp_path / "out", studies=[study]).read_text()
-    assert "| step up (2, 4, 6, 8) | 4 cm |" in summary
+    assert "| step up (2, 4, 6, 8) | 4 cm (6: stuck, seed 2) |" in summary
     n = len(calls)
     robustness.run_all(tmp_path / "out", studies=[study])
     assert len(calls) == n
