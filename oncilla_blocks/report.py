@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 
 from blocks.atomic import write_bytes, write_text  # noqa: E402
 
-from .analysis import LEGS  # noqa: E402
+from .analysis import LEGS, sliding_stance_sd  # noqa: E402
 from .thesis import table_7_2  # noqa: E402
 
 THESIS_A = table_7_2("A")   # the report's side column: Table 7.2, experiment A
@@ -121,6 +121,43 @@ def cpg_phase(tr: dict, out: Path, window) -> list[Path] | None:
     return _save(fig, out, "cpg_phase")
 
 
+def switched_disturbances(run: dict) -> dict[str, list[tuple[float, float]]]:
+    """The run's noise and sensor delay when they change during the run (schedule texts)."""
+    from blocks.disturb import delay_schedule, noise_schedule
+
+    out = {}
+    # in % of each port's range and in ms, so both read on one axis
+    for key, parse, unit in (("noise", noise_schedule, 100.0), ("sensor_delay", delay_schedule,
+                                                                 1e3)):
+        points = parse(run.get(key))
+        if points and len(points) > 1:
+            out[key] = [(t, v * unit) for t, v in points]
+    return out
+
+
+def disturbance_timeline(tr: dict, switched: dict, out: Path) -> list[Path]:
+    """sd(T_st) in sliding 5 s windows over the run, with the switched disturbances below and
+    a dashed line at every switch."""
+    ends, sd = sliding_stance_sd(tr["t"], tr["foot_force"])
+    fig, axes = plt.subplots(2, 1, figsize=(10, 4.5), sharex=True,
+                             gridspec_kw={"height_ratios": [2, 1]})
+    axes[0].plot(ends, 1e3 * sd)
+    axes[0].set_ylabel("sd(T_st) [ms]\n(5 s windows)")
+    labels = {"noise": "noise [% of range]", "sensor_delay": "sensor delay [ms]"}
+    end = float(tr["t"][-1])
+    for key, points in switched.items():
+        times = [t for t, _ in points] + [end]
+        values = [v for _, v in points]
+        axes[1].step(times, values + values[-1:], where="post", label=labels[key])
+        for t, _ in points[1:]:
+            for ax in axes:
+                ax.axvline(t, color="k", ls="--", lw=0.8)
+    axes[1].legend(fontsize=8)
+    axes[1].set_xlabel("time (s)")
+    axes[0].set_title("Gait regularity as the disturbances switch")
+    return _save(fig, out, "disturbance_timeline")
+
+
 def phase_map(data: dict, out_png: Path) -> Path:
     """The learned motoneuron map against CPG phase, one panel per motoneuron (Fig. 7.15)."""
     names = ("stance", "swing", "touchdown", "liftoff")
@@ -183,6 +220,10 @@ def write_report(run_dir: Path, tr: dict, metrics: dict, run: dict) -> None:
     cpg = cpg_phase(tr, fig_dir, zoom)
     if cpg:
         figures.append(("CPG phase and ground contact", cpg[0]))
+    switched = switched_disturbances(run)
+    if switched:
+        figures.append(("Switched disturbances",
+                        disturbance_timeline(tr, switched, fig_dir)[0]))
     lag = metrics.get("phase_lag") or {}
     lines = [f"# Run report: {run.get('graph', '')}", "",
              f"- status: **{metrics['status']}**"

@@ -83,3 +83,14 @@ def test_a_study_condition_with_a_bad_schedule_is_rejected_at_its_line(tmp_path)
         load_study(study)
     text = str(exc.value)
     assert "s.yaml:4" in text and "VALUE@TIME" in text, text
+
+
+def test_a_switched_run_records_its_schedule_and_draws_it(tmp_path):
+    import json
+
+    out = tmp_path / "r"
+    assert main(["run", "graphs/reflex.yaml", "--noise", "0@0,0.05@1", "--duration", "2",
+                 "--out", str(out)]) == 0
+    assert json.loads((out / "run.json").read_text())["noise"] == "0@0,0.05@1"
+    assert (out / "figures" / "disturbance_timeline.png").stat().st_size > 0
+    assert "Switched disturbances" in (out / "report.md").read_text()
