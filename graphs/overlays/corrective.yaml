@@ -1,10 +1,14 @@
 # Corrective stepping reflex (the thesis's future work, section 8) for the reflex controller
 # and every graph built on it (hybrids too):
 #   blocks run graphs/reflex.yaml --overlay graphs/overlays/corrective.yaml
-# A foot still in the air `delay` after reaching its AEP is moved to hip_target, the swing
-# drive inhibited meanwhile; ground contact ends it.
+# A foot still unloaded `delay` after reaching its AEP is retracted towards hip_target (to
+# catch the near edge of a hole), the swing drive inhibited meanwhile; load ends it.
 nodes:
-  corrective: {type: reflex.corrective, lanes: legs, params: {delay: 0.15, hip_target: 0.0}}
+  corrective: {type: reflex.corrective, lanes: legs,
+               # delay 0.15 s: on flat ground under 5 % noise + 12 ms delay the load comes up
+               # late after the AEP (0.10 s fired it on every leg, 0.15 s never); -10 deg caught
+               # the near edge of a 5 cm hole where 0 and -5 did not (docs/RESULTS.md)
+               params: {delay: 0.15, hip_target: -10.0}}
 edges:
   - {from: plant.hip, to: corrective.hip}
   - {from: plant.knee, to: corrective.knee}

@@ -3,7 +3,11 @@
 #   blocks run graphs/reflex.yaml --overlay graphs/overlays/tonic.yaml
 # In stance, body roll flexes the uphill knees and extends the downhill ones.
 nodes:
-  tonic: {type: reflex.tonic, lanes: legs, params: {side: {left: 1, right: -1}}}
+  tonic: {type: reflex.tonic, lanes: legs,
+          # rate 1000 (eq. 5.8's 100 for pitch is far below the touchdown motoneuron's 300
+          # deg/s, which held the uphill knees extended on a side slope); band 2 deg: the
+          # walk's own roll sway (+-0.9 deg) left alone
+          params: {side: {left: 1, right: -1}, rate: 1000.0, band: 2.0}}
 edges:
   - {from: plant.knee, to: tonic.knee}
   - {from: plant.roll, to: tonic.roll}
