@@ -36,6 +36,10 @@ ROCK = [0.55, 0.5, 0.45, 1.0]
 FEATURE = [0.75, 0.45, 0.2, 1.0]    # the feature itself, so it shows in the video
 SLIPPERY = [0.35, 0.55, 0.85, 1.0]
 HFIELD_CELL = 0.01      # heightfield grid [m]
+# MuJoCo takes the larger friction of two geoms in contact unless one has the higher
+# priority: the ground's geoms have it, so a patch (or `friction`) below the robot's 0.9
+# is the friction the feet get (solref and solimp are the same defaults on both sides)
+GROUND_PRIORITY = 1
 
 
 class TerrainParams(BaseModel):
@@ -115,7 +119,8 @@ def _box(spec: mujoco.MjSpec, name: str, center, half, pitch_rad: float = 0.0,
     spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(half),
                             pos=list(center),
                             quat=[math.cos(half_angle), 0.0, math.sin(half_angle), 0.0],
-                            friction=[friction, 0.01, 0.001], rgba=rgba or ROCK)
+                            friction=[friction, 0.01, 0.001], rgba=rgba or ROCK,
+                            priority=GROUND_PRIORITY)
 
 
 def _slab(spec, name: str, x0: float, x1: float, top: float, friction: float, rgba=None,
@@ -175,7 +180,7 @@ def _hfield(spec, name: str, x0: float, x1: float, heights_fn, p: TerrainParams,
                     ncol=ncol, userdata=(z / top).ravel().tolist())
     spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=name,
                             pos=[(x0 + x1) / 2.0, 0.0, 0.0], friction=[p.friction, 0.01, 0.001],
-                            rgba=rgba or FEATURE)
+                            rgba=rgba or FEATURE, priority=GROUND_PRIORITY)
 
 
 def _add_feature(spec: mujoco.MjSpec, p: TerrainParams) -> None:
@@ -232,6 +237,7 @@ def build_spec(p: TerrainParams) -> mujoco.MjSpec:
     for geom in spec.geoms:
         if geom.name == "floor":
             geom.friction = [p.friction, 0.01, 0.001]
+            geom.priority = GROUND_PRIORITY
     _add_feature(spec, p)
     return spec
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from blocks import Simulator
-from oncilla_blocks.plant import PlantParams, build_model
+from oncilla_blocks.plant import OncillaPlant, PlantParams, build_model
 from oncilla_blocks.runfolder import progress
 from oncilla_blocks.terrain import (
     HALF_WIDTH,
@@ -88,10 +88,17 @@ def test_rough_ground_is_seeded_with_its_amplitude():
         rough_heights(p, np.array([1.5]), np.array([0.1]))[0, 0], abs=2e-3)
 
 
-def test_friction_patches_have_their_friction():
+def test_friction_patches_have_their_friction_and_the_feet_get_it():
     spec = build_spec(TerrainParams(terrain="friction", patch_friction=0.2, patch_count=2))
     patches = [g for g in spec.geoms if g.name.startswith("patch")]
     assert len(patches) == 2 and all(g.friction[0] == pytest.approx(0.2) for g in patches)
+    # the ground's priority: a contact takes its friction, not the robot's larger 0.9
+    plant = OncillaPlant(PlantParams(friction=0.3), 1, 1e-3)
+    plant.reset(0)
+    for _ in range(300):
+        plant.advance()
+    d = plant.data
+    assert d.ncon >= 4 and np.allclose(d.contact.friction[:d.ncon, 0], 0.3)
 
 
 def _walk(graph: str, seconds: float, sets: list[str], seed: int = 0, **kw):
