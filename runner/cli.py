@@ -300,13 +300,26 @@ def _cmd_sweep(args) -> int:
 
     out, rows = sweep(args.study, out=args.out, workers=args.workers,
                       scheduler=args.scheduler, resume=args.resume,
-                      progress=not args.no_progress)
+                      progress=not args.no_progress, variables=_variables(args.var))
     counts: dict[str, int] = {}
     for row in rows:
         counts[row["status"]] = counts.get(row["status"], 0) + 1
     print(f"{len(rows)} runs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items()))}) -> "
           f"{out}/results.parquet (and .csv)")
     return 0
+
+
+def _variables(items: list[str] | None) -> dict[str, str]:
+    """--var NAME=VALUE pairs (the study's vars: declares the names)."""
+    from blocks.errors import UserError
+
+    out = {}
+    for item in items or []:
+        name, eq, value = item.partition("=")
+        if not eq or not name.strip():
+            raise UserError(f"expected NAME=VALUE, got '{item}'", "--var")
+        out[name.strip()] = value
+    return out
 
 
 def _cmd_optimize(args) -> int:
@@ -497,19 +510,25 @@ def build_parser() -> argparse.ArgumentParser:
                                            "file, instead of local workers")
         s.add_argument("--resume", action="store_true", help="skip the jobs already done")
         s.add_argument("--no-progress", action="store_true", help="no progress bar")
+        if name == "sweep":
+            s.add_argument("--var", action="append", metavar="NAME=VALUE",
+                           help="a value for the study's ${NAME} (its vars: default)")
         s.set_defaults(fn=fn)
 
     s = sub.add_parser("experiment", help="run a chapter-7 experiment set and summarise it")
     s.add_argument("name", choices=("reflex", "hybrid", "chapter72", "robustness", "adaptive"),
-                   help="chapter72: the studies of section 7.2 (Figs. 7.16-7.17, Tables "
+                   help="reflex: studies/reflex_experiments.yaml; hybrid: the staged "
+                        "studies/hybrid_*.yaml (both resumed from OUT); "
+                        "chapter72: the studies of section 7.2 (Figs. 7.16-7.17, Tables "
                         "7.8-7.12; seeds and duration from the study files); robustness: "
                         "the envelope of studies/robustness_*.yaml (in this process, "
                         "resumed from OUT); adaptive: studies/adaptive.yaml and "
                         "adaptive_switch.yaml with their figures (resumed from OUT)")
     s.add_argument("--out", help="default runs/experiments/NAME")
     s.add_argument("--duration", type=_positive_seconds(MAX_DURATION_S), default=60.0,
-                   help="flat-ground runs (s)")
-    s.add_argument("--seeds", type=_seeds, help="comma-separated noise seeds (default 0,1,2,3,4)")
+                   help="the study's duration (s; a part's own stays)")
+    s.add_argument("--seeds", type=_seeds, help="comma-separated noise seeds, the study's "
+                                                "(default 0,1,2,3,4; a part's own stay)")
     s.add_argument("--workers", type=_ranged(int, 1, 64), default=2)
     s.set_defaults(fn=_cmd_experiment)
 

@@ -1,17 +1,16 @@
 """`blocks experiment reflex`: every reflex-controller experiment of chapter 7 in one command.
 
-Runs experiment A, the start-pose check, D/E/F and C over seeds, B, the liftoff-inhibition
-ablations, the obstacle and the ramp, each as an ordinary run folder under OUT, then writes
+The runs are studies/reflex_experiments.yaml (experiment A, the start poses, D/E/F and C
+over seeds, B, the liftoff-inhibition ablations, the obstacle and the ramp), swept with
+`blocks sweep`'s machinery into OUT (results table, kept run folders under OUT/runs, resume);
+this module names the runs, renders the videos, links OUT/NAME to each run folder and writes
 OUT/summary.md (and summary.json) with the figures beside the thesis's claims.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
-import multiprocessing as mp
-from dataclasses import dataclass, field
+import os
 from pathlib import Path
 
 import numpy as np
@@ -19,101 +18,99 @@ import numpy as np
 from blocks.atomic import write_json, write_text
 from oncilla_blocks.analysis import LEGS
 
-from .analyze import analyze_run
-from .run import RunOptions, execute
+from .study import Job, load_study
+from .sweep import sweep
 
-REFLEX = "graphs/reflex.yaml"
-NOLOAD = "graphs/reflex_noload.yaml"
-
-
-@dataclass
-class Job:
-    name: str
-    graph: str = REFLEX
-    duration: float = 60.0
-    seed: int = 0
-    noise: float = 0.0
-    delay: str = "0"
-    terrain: str | None = None
-    sets: list[str] = field(default_factory=list)
-    video: bool = False
-    window: tuple[float, float | None] | None = None
+STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDY = "reflex_experiments.yaml"
+VIDEOS = ("A", "obstacle3.5_st1", "ramp_vr1_n0")
 
 
-def _run(args: tuple[Job, str]) -> dict:
-    job, out = args
-    opts = RunOptions(graph=job.graph, duration=job.duration, seed=job.seed,
-                      out=f"{out}/{job.name}", sets=job.sets, noise=job.noise,
-                      sensor_delay=job.delay, terrain=job.terrain, video=job.video)
-    with contextlib.redirect_stdout(io.StringIO()):
-        folder, _ = execute(opts)
-        if job.window:
-            analyze_run(folder, job.window)
+def run_study(path: Path, out: Path, duration: float | None = None,
+              seeds: list[int] | None = None, workers: int = 2,
+              variables: dict[str, str] | None = None) -> list[tuple[Job, dict]]:
+    """Sweep a study into ``out`` (resuming what is there), its duration and seeds replaced
+    where given (a part's own stay); every job with its row. A job that did not run to a
+    run folder stops the experiment with its reason."""
+    study = load_study(path, variables)
+    if duration is not None:
+        study.spec.duration = duration
+    if seeds is not None:
+        study.spec.seeds = seeds
+    jobs = study.jobs()
+    _, rows = sweep(study, out=str(out), workers=workers, resume=True, jobs=jobs)
+    by_key = {r["job"]: r for r in rows}
+    failed = [f"{j.part or j.graph_name} {j.condition} seed {j.seed}: {by_key[j.key]['reason']}"
+              for j in jobs if not by_key[j.key].get("run_dir")]
+    if failed:
+        raise RuntimeError(f"{len(failed)} runs of {path.name} failed: " + "; ".join(failed[:5]))
+    return [(j, by_key[j.key]) for j in jobs]
+
+
+def result(job: Job, row: dict, name: str) -> dict:
+    """A run as the summaries read it: the job, metrics.json and x / pitch at 10 Hz."""
+    folder = Path(row["run_dir"])
     metrics = json.loads((folder / "metrics.json").read_text())
     with np.load(folder / "traces.npz") as tr:
         x, pitch = tr["trunk_pos"][:, 0], tr["trunk_rpy"][:, 1]
-        extra = {"x": x[::100].tolist(), "pitch": pitch[::100].tolist()}
-    return {"job": job.__dict__, "metrics": metrics, "series": extra}
+        series = {"x": x[::100].tolist(), "pitch": pitch[::100].tolist()}
+    info = {"name": name, "part": job.part, "graph": job.graph, "condition": job.condition,
+            "duration": job.duration, "seed": job.seed, "noise": job.noise,
+            "delay": job.sensor_delay, "terrain": job.terrain, "sets": list(job.sets),
+            "window": job.window, "key": job.key, "run_dir": str(folder)}
+    return {"job": info, "metrics": metrics, "series": series}
 
 
-def start_poses(n: int) -> list[list[str]]:
-    """Seeded random start poses: hips anywhere in +-12 deg, each leg in stance or liftoff."""
-    poses = []
-    for seed in range(n):
-        rng = np.random.default_rng(1000 + seed)
-        while True:
-            stance = rng.random(4) < 0.5
-            if 2 <= stance.sum() <= 3:
-                break
-        hip = np.round(rng.uniform(-12, 12, 4), 1)
-        knee = np.where(stance, 65.0, 75.0)
-        lanes = dict(zip(LEGS, stance.astype(float), strict=True))
-        poses.append([f"hip0={hip.tolist()}", f"knee0={knee.tolist()}",
-                      "in_stance={" + ", ".join(f"{k}: {v}" for k, v in lanes.items()) + "}",
-                      "in_swing={" + ", ".join(f"{k}: {1 - v}" for k, v in lanes.items()) + "}"])
-    return poses
+def link(out: Path, name: str, run_dir: str) -> None:
+    """OUT/NAME -> the run folder (a symbolic link; a real folder of that name is kept)."""
+    path = out / name
+    if path.exists() and not path.is_symlink():
+        return
+    tmp = out / f".{name}.{os.getpid()}.link"
+    tmp.unlink(missing_ok=True)
+    tmp.symlink_to(os.path.relpath(run_dir, out))
+    os.replace(tmp, path)
 
 
-def jobs(duration: float, seeds: list[int], poses: int) -> list[Job]:
-    out = [Job("A", video=True)]
-    out += [Job(f"start{i}", duration=8.0, sets=s, window=(3.0, None))
-            for i, s in enumerate(start_poses(poses))]
-    out.append(Job("start_thesis", duration=8.0, window=(3.0, None)))
-    for s in seeds:
-        out += [Job(f"D{s}", seed=s, noise=0.05), Job(f"E{s}", seed=s, delay="12ms"),
-                Job(f"F{s}", seed=s, noise=0.05, delay="12ms"),
-                Job(f"C{s}", graph=NOLOAD, seed=s, noise=0.05, delay="12ms")]
-    out.append(Job("B", graph=NOLOAD))
-    for edge in ("inh_ipsi", "inh_contra"):
-        out += [Job(f"no_{edge}", sets=[f"{edge}.weight=0"]),
-                Job(f"no_{edge}_F", sets=[f"{edge}.weight=0"], noise=0.05, delay="12ms")]
-    for h in ("0.035", "0.045"):
-        for w in ("1", "0"):
-            cm = round(float(h) * 100, 1)
-            out.append(Job(f"obstacle{cm}_st{w}", duration=30.0, terrain="obstacle",
-                           sets=[f"stumbling.w={w}", f"plant.obstacle_height={h}"],
-                           video=(h == "0.035" and w == "1")))
-            out.append(Job(f"obstacle{cm}_st{w}_F", duration=30.0, terrain="obstacle",
-                           noise=0.05, delay="12ms",
-                           sets=[f"stumbling.w={w}", f"plant.obstacle_height={h}"]))
-    for vr in ("1", "0"):
-        for nz in (0.0, 0.05):
-            out.append(Job(f"ramp_vr{vr}_n{int(nz * 100)}", terrain="ramp", noise=nz,
-                           sets=[f"vestibular.w={vr}"], video=(vr == "1" and nz == 0.0)))
-    for j in out:
-        if j.duration == 60.0:
-            j.duration = duration
-    return out
+def video(run_dir: str) -> None:
+    """walk.mp4 of a run folder (once: a resumed experiment keeps it)."""
+    from oncilla_blocks.runfolder import PROFILE
+
+    if not (Path(run_dir) / "walk.mp4").exists():
+        PROFILE.render(run_dir, Path(run_dir) / "walk.mp4")
+
+
+def run_name(job: Job) -> str:
+    """The summary's name of a run of studies/reflex_experiments.yaml."""
+    point, cond = dict(job.point), job.condition
+    if job.part in ("A", "B"):
+        return job.part
+    if job.part == "DEF":
+        return f"{cond}{job.seed}"
+    if job.part == "C":
+        return f"C{job.seed}"
+    if job.part == "ablation":
+        return point["edge"] + ("_F" if cond == "F" else "")
+    if job.part == "start":
+        return point["pose"]
+    if job.part == "obstacle":
+        cm = round(float(point["plant.obstacle_height"]) * 100, 1)
+        return f"obstacle{cm}_st{point['stumbling.w']}" + ("_F" if cond == "obstacle_F" else "")
+    if job.part == "ramp":
+        return f"ramp_vr{point['vestibular.w']}_n{5 if cond == 'ramp_noise' else 0}"
+    raise KeyError(f"studies/{STUDY}: no summary name for part '{job.part}'")
 
 
 def run_all(out: Path, duration: float = 60.0, seeds: list[int] | None = None,
-            poses: int = 5, workers: int = 2) -> dict[str, dict]:
-    todo = jobs(duration, seeds if seeds is not None else [0, 1, 2, 3, 4], poses)
+            workers: int = 2, studies: Path = STUDIES) -> dict[str, dict]:
     out.mkdir(parents=True, exist_ok=True)
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(workers) as pool:
-        results = pool.map(_run, [(j, str(out)) for j in todo])
-    by_name = {r["job"]["name"]: r for r in results}
+    by_name = {}
+    for job, row in run_study(studies / STUDY, out, duration, seeds, workers):
+        name = run_name(job)
+        by_name[name] = result(job, row, name)
+        link(out, name, row["run_dir"])
+    for name in VIDEOS:
+        video(by_name[name]["job"]["run_dir"])
     write_json(out / "summary.json", by_name)
     write_text(out / "summary.md", summarize(by_name, out))
     return by_name

@@ -1,60 +1,117 @@
-"""`blocks experiment hybrid`: the hybrid controller's experiments of section 7.2.
+"""`blocks experiment hybrid`: the hybrid controller's experiments of section 7.2, as three
+staged studies.
 
-Per condition (clean, noise, delay, noise + delay): learn a predictor from passive runs in
-that condition (twice: the second passive run uses the omega the first one estimated), the
-passive tables (7.5, 7.6), then model 11 at 60 % CPG share against the reflex controller over
-the noise seeds, a search of model and share for the most regular stance, and all eleven
-models for 20 s at 40 %. Writes OUT/summary.md and summary.json.
+1. studies/hybrid_passive.yaml: a passive run per condition (clean, noise, delay, noise +
+   delay); a predictor map is learned from each into OUT/passive.
+2. studies/hybrid_passive_mapped.yaml with ``maps`` = OUT/passive: the passive runs again with
+   the omega the first round estimated; the final maps are learned into OUT.
+3. studies/hybrid_models.yaml with ``maps`` = OUT: the passive check (Tables 7.5, 7.6), model
+   11 at 60 % CPG share against the reflex controller over the noise seeds, a search of model
+   and share for the most regular stance, and all eleven models for 20 s at 40 %.
+
+Each is swept like `blocks sweep` (OUT/passive, OUT/passive2, OUT/models: results tables,
+kept run folders, resume). Writes OUT/summary.md and summary.json.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
-import multiprocessing as mp
 from pathlib import Path
 
 import numpy as np
 
 from blocks.atomic import write_json, write_text
+from blocks.yamlsafe import load_yaml
 from oncilla_blocks.analysis import LEGS
 from oncilla_blocks.cpg_analysis import learn, passive_report
 from oncilla_blocks.runfolder import load_traces
 
-from .experiments import Job, _run
+from .experiments import STUDIES, Job, link, run_study
+from .study import StudySpec
 
-PASSIVE = "graphs/hybrid/passive.yaml"
-CONDITIONS = {"clean": (0.0, "0"), "noise": (0.05, "0"), "delay": (0.0, "12ms"),
-              "noise+delay": (0.05, "12ms")}
-LEARN_SEED = 100   # passive runs use their own seeds, apart from the test seeds
-
-
-def _quiet(fn, *args, **kw):
-    with contextlib.redirect_stdout(io.StringIO()):
-        return fn(*args, **kw)
+PASSIVE, MAPPED, MODELS = "hybrid_passive.yaml", "hybrid_passive_mapped.yaml", "hybrid_models.yaml"
+LEARN_START = 10.0   # s: the maps and the passive tables skip the start-up
 
 
-def learn_condition(args: tuple[str, Path, float]) -> dict:
-    """Two passive runs and two learnings in one condition; returns the map path and tables."""
-    cond, out, duration = args
-    noise, delay = CONDITIONS[cond]
-    tag = cond.replace("+", "_")
-    path = out / f"predictor_{tag}.json"
-    sets: list[str] = []
-    for rnd in (1, 2):
-        job = Job(f"passive_{tag}_{rnd}", graph=PASSIVE, duration=duration, seed=LEARN_SEED,
-                  noise=noise, delay=delay, sets=sets)
-        _quiet(_run, (job, str(out)))
-        data = learn(load_traces(out / job.name), start=10.0)
-        data["source_run"] = str(out / job.name)
-        write_json(path, data)
-        sets = [f"cpg.omega_file={path.resolve()}", f"predictor.file={path.resolve()}"]
-    check = Job(f"passive_{tag}_check", graph=PASSIVE, duration=duration,
-                seed=LEARN_SEED + 1, noise=noise, delay=delay, sets=sets)
-    _quiet(_run, (check, str(out)))
-    report = passive_report(load_traces(out / check.name), start=10.0)
-    return {"condition": cond, "map": str(path.resolve()), "sets": sets, "report": report,
-            "omega": data["omega_rad_s"], "step_period": data["step_period_s"]}
+def map_files(path: Path) -> dict[str, str]:
+    """Condition -> the map file name its sets read from ${maps} (the study file owns them)."""
+    spec = StudySpec.model_validate(dict(load_yaml(path)))
+    return {c: s.split("${maps}/", 1)[1] for c, cond in spec.conditions.items()
+            for s in cond.sets if s.startswith("predictor.file=${maps}/")}
+
+
+def learn_maps(runs: list[tuple[Job, dict]], into: Path, files: dict[str, str]) -> dict:
+    """A map per condition from its passive run, written to ``into``; condition -> data."""
+    into.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for job, row in runs:
+        data = learn(load_traces(Path(row["run_dir"])), start=LEARN_START)
+        data["source_run"] = row["run_dir"]
+        write_json(into / files[job.condition], data)
+        out[job.condition] = data
+    return out
+
+
+def display(condition: str) -> str:
+    return condition.replace("_", "+")
+
+
+def run_name(job: Job) -> str:
+    """The summary's name of a run of studies/hybrid_models.yaml."""
+    point, tag, s = dict(job.point), job.condition, job.seed
+    if job.part == "check":
+        return f"passive_{tag}_check"
+    if job.part in ("reflex", "m11_60"):
+        return f"{job.part}_{tag}_{s}"
+    model = int(job.graph_name.removeprefix("m")) if job.graph_name != "reflex" else 0
+    if job.part == "search":
+        return f"search_m{model:02d}_{int(point['share'] * 100)}_{tag}_{s}"
+    if job.part == "models40":
+        return f"model{model:02d}_40"
+    if job.part == "reflex_20":
+        return "reflex_20"
+    raise KeyError(f"studies/{MODELS}: no summary name for part '{job.part}'")
+
+
+def run_all(out: Path, duration: float = 60.0, seeds: list[int] | None = None,
+            workers: int = 2, studies: Path = STUDIES) -> dict:
+    out.mkdir(parents=True, exist_ok=True)
+    root = out.resolve()
+    files = map_files(studies / MAPPED)
+    first = run_study(studies / PASSIVE, out / "passive", duration, None, workers)
+    learn_maps(first, root / "passive", files)
+    second = run_study(studies / MAPPED, out / "passive2", duration, None, workers,
+                       {"maps": str(root / "passive")})
+    learned = learn_maps(second, root, files)
+    runs = run_study(studies / MODELS, out / "models", duration, seeds, workers,
+                     {"maps": str(root)})
+    for (job, row), rnd in [(r, 1) for r in first] + [(r, 2) for r in second]:
+        link(out, f"passive_{job.condition}_{rnd}", row["run_dir"])
+    stats, maps = {}, {}
+    for job, row in runs:
+        name = run_name(job)
+        link(out, name, row["run_dir"])
+        if job.part == "check":
+            path = root / files[job.condition]
+            maps[display(job.condition)] = {
+                "condition": display(job.condition), "map": str(path),
+                "sets": [f"cpg.omega_file={path}", f"predictor.file={path}"],
+                "report": passive_report(load_traces(Path(row["run_dir"])), start=LEARN_START),
+                "omega": learned[job.condition]["omega_rad_s"],
+                "step_period": learned[job.condition]["step_period_s"]}
+        else:
+            stats[name] = _stats(_metrics(row))
+    summary = {"maps": maps, "runs": stats,
+               "seeds": sorted({j.seed for j, _ in runs if j.part == "reflex"}),
+               "search_seeds": sorted({j.seed for j, _ in runs if j.part == "search"})}
+    write_json(out / "summary.json", summary)
+    write_text(out / "summary.md", summarize(summary, out))
+    return summary
+
+
+def _metrics(row: dict) -> dict:
+    import json
+
+    return json.loads((Path(row["run_dir"]) / "metrics.json").read_text())
 
 
 def _stats(m: dict) -> dict:
@@ -69,43 +126,6 @@ def _stats(m: dict) -> dict:
             "sd_sw": float(np.mean([g["T_sw_sd_s"] for g in legs])),
             "mad_st": float(np.mean([g["T_st_mad_s"] for g in legs])),
             "mad_sw": float(np.mean([g["T_sw_mad_s"] for g in legs]))}
-
-
-def run_all(out: Path, duration: float = 60.0, seeds: list[int] | None = None,
-            workers: int = 2, search_seeds: int = 2) -> dict:
-    seeds = seeds if seeds is not None else [0, 1, 2, 3, 4]
-    out.mkdir(parents=True, exist_ok=True)
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(workers) as pool:
-        maps = {r["condition"]: r for r in pool.map(
-            learn_condition, [(c, out, duration) for c in CONDITIONS])}
-        jobs = []
-        for cond, (noise, delay) in CONDITIONS.items():
-            tag = cond.replace("+", "_")
-            for s in seeds:
-                jobs.append(Job(f"reflex_{tag}_{s}", duration=duration, seed=s, noise=noise,
-                                delay=delay))
-                jobs.append(Job(f"m11_60_{tag}_{s}", graph="graphs/hybrid/model11.yaml",
-                                duration=duration, seed=s, noise=noise, delay=delay,
-                                sets=maps[cond]["sets"] + ["share=0.6"]))
-            for model in (4, 9, 11):
-                for share in (0.2, 0.4, 0.6, 0.8, 1.0):
-                    for s in seeds[:search_seeds]:
-                        jobs.append(Job(f"search_m{model:02d}_{int(share * 100)}_{tag}_{s}",
-                                        graph=f"graphs/hybrid/model{model:02d}.yaml",
-                                        duration=duration / 2, seed=s, noise=noise,
-                                        delay=delay,
-                                        sets=maps[cond]["sets"] + [f"share={share}"]))
-        for model in range(1, 12):
-            jobs.append(Job(f"model{model:02d}_40", graph=f"graphs/hybrid/model{model:02d}.yaml",
-                            duration=20.0, sets=maps["clean"]["sets"] + ["share=0.4"]))
-        jobs.append(Job("reflex_20", duration=20.0))
-        results = pool.map(_run, [(j, str(out)) for j in jobs])
-    stats = {r["job"]["name"]: _stats(r["metrics"]) for r in results}
-    summary = {"maps": maps, "runs": stats, "seeds": seeds}
-    write_json(out / "summary.json", summary)
-    write_text(out / "summary.md", summarize(summary, out))
-    return summary
 
 
 def _mean(stats: dict, prefix: str, seeds: list[int], key: str) -> float:
@@ -130,7 +150,7 @@ def summarize(summary: dict, out: Path) -> str:
               "| condition | controller | falls | v (m/s) | sd T_st (ms) | robust | "
               "sd T_sw (ms) | robust | sd T_st ratio |", "|---|---|---|---|---|---|---|---|---|"]
     verdicts = []
-    for cond in CONDITIONS:
+    for cond in maps:
         tag = cond.replace("+", "_")
         ref = {k: _mean(runs, f"reflex_{tag}", seeds, k) for k in
                ("v", "sd_st", "sd_sw", "mad_st", "mad_sw")}
@@ -160,10 +180,10 @@ def summarize(summary: dict, out: Path) -> str:
                             f"{'holds' if worse <= 2.0 else 'does not hold'}")
     lines += ["", "The central claim:", ""] + verdicts + [""]
     lines += ["## Best model and share per condition (search over models 4, 9, 11; 30 s, "
-              "seeds " + ", ".join(map(str, seeds[:2])) + ")", "",
+              "seeds " + ", ".join(map(str, summary["search_seeds"])) + ")", "",
               "| condition | best | sd T_st (ms) | robust | sd T_sw (ms) | v (m/s) |",
               "|---|---|---|---|---|---|"]
-    for cond in CONDITIONS:
+    for cond in maps:
         tag = cond.replace("+", "_")
         cands = {}
         for name, st in runs.items():

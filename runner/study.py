@@ -22,7 +22,13 @@ sets: ["blend_{mn}.start=6"] # ... fills it: --set templates, one per job
 metrics: [speed_mps, reward, T_st_sd_mean]   # kept columns (default: every scalar)
 keep: {runs: false, figures: false}
 figures: [{metric: reward, x: share, y: graph}]
+vars: {maps: ../graphs/hybrid}   # ${maps} in any set; `--var maps=DIR` (or a caller) replaces it
+parts:                       # optional: the jobs are the union of these products, each
+  short: {graphs: [m11], conditions: [noise], seeds: [0], duration: 50%, grid: {share: [0.4]}}
 ```
+
+A part names graphs and conditions of the study and replaces any of seeds, duration (or a
+share of the study's: '50%'), window, grid and sets.
 
 Paths are relative to the study file. A condition's ``sets`` apply to the graphs that have
 the node they name (a predictor map means nothing to the reflex graph); a key that no graph
@@ -32,10 +38,12 @@ graphs before any job runs.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import itertools
 import json
 import math
+import re
 import string
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -126,6 +134,49 @@ class GraphEntry(_Strict):
                                 description="overlay files merged onto it, in order")
 
 
+class Part(_Strict):
+    """One product of a study with parts: the study's graphs and conditions by name (default
+    all), and any of seeds, duration, window, grid and sets replacing the study's."""
+
+    graphs: list[str] | None = Field(None, description="names of the study's graphs")
+    conditions: list[str] | None = Field(None, description="names of the study's conditions")
+    seeds: list[int] | None = None
+    duration: float | str | None = Field(None, description="seconds, or a share of the "
+                                                           "study's duration: '50%'")
+    window: tuple[float, float] | None = Field(None, description="analysis window [a, b] s")
+    grid: dict[str, list[Scalar] | dict[str, list[str]]] | None = None
+    sets: list[str] | None = None
+
+    @field_validator("seeds")
+    @classmethod
+    def _seeds(cls, v):
+        return v if v is None else StudySpec._seeds(v)
+
+    @field_validator("grid")
+    @classmethod
+    def _grid(cls, v):
+        return v if v is None else StudySpec._grid(v)
+
+    @field_validator("duration")
+    @classmethod
+    def _duration(cls, v):
+        seconds = _part_seconds(v, 60.0) if v is not None else 1.0
+        if not 0.0 < seconds <= 3600.0:
+            raise ValueError("a duration is > 0 and <= 3600 s (or a share such as '50%')")
+        return v
+
+
+def _part_seconds(duration: float | str, study: float) -> float:
+    """A part's duration: seconds, or 'P%' of the study's."""
+    if isinstance(duration, str):
+        try:
+            return study * (float(duration.removesuffix("%")) / 100.0) if duration.endswith(
+                "%") else float("nan")
+        except ValueError:
+            return float("nan")
+    return float(duration)
+
+
 class StudySpec(_Strict):
     description: str = ""
     graphs: dict[str, str | GraphEntry] | list[str] = Field(
@@ -145,6 +196,11 @@ class StudySpec(_Strict):
     keep: Keep = Field(default_factory=Keep)
     figures: list[Figure] = Field(default_factory=list)
     optimize: Optimize | None = None
+    vars: dict[str, str] = Field(default_factory=dict, description="variables of '${name}' "
+                                 "in sets, with their defaults (a caller or --var replaces "
+                                 "them, e.g. a folder of maps an earlier stage learned)")
+    parts: dict[str, Part] = Field(default_factory=dict, description="named products whose "
+                                   "union is the study's jobs (default: the one product)")
 
     @field_validator("seeds")
     @classmethod
@@ -166,6 +222,12 @@ class StudySpec(_Strict):
                     raise ValueError(f"axis '{axis}': {x} is not a finite number")
         return v
 
+    @model_validator(mode="after")
+    def _parts_alone(self):
+        if self.parts and self.optimize is not None:
+            raise ValueError("a study with parts has no optimize: (give it a study of its own)")
+        return self
+
 
 @dataclass(frozen=True)
 class Job:
@@ -184,6 +246,7 @@ class Job:
     window: tuple[float, float] | None
     overlays: tuple[str, ...] = ()   # absolute paths, merged onto the graph in order
     pushes: tuple[str, ...] = ()     # --push texts, grid fields filled
+    part: str | None = None          # the part of a study with parts (not in the key)
 
     @property
     def key(self) -> str:
@@ -197,7 +260,8 @@ class Job:
         return hashlib.sha256(json.dumps(data, default=str).encode()).hexdigest()[:16]
 
     def columns(self) -> dict[str, Any]:
-        return {"job": self.key, "graph": self.graph_name, "condition": self.condition,
+        part = {"part": self.part} if self.part else {}
+        return {"job": self.key, **part, "graph": self.graph_name, "condition": self.condition,
                 "seed": self.seed, **dict(self.point)}
 
 
@@ -214,6 +278,14 @@ class Study:
         return self.file.stem
 
     def jobs(self) -> list[Job]:
+        if self.spec.parts:   # the union of the parts' products, a job once
+            out, seen = [], set()
+            for name in self.spec.parts:
+                for job in self.part_study(name).jobs():
+                    if job.key not in seen:
+                        seen.add(job.key)
+                        out.append(dataclasses.replace(job, part=name))
+            return out
         axes = list(self.spec.grid)
         out = []
         for gname, gpath in self.graphs.items():
@@ -228,6 +300,24 @@ class Study:
                                        self.spec.window, self.overlays.get(gname, ()),
                                        _fill(cond.pushes, point)))
         return out
+
+    def part_study(self, name: str) -> Study:
+        """A part as a study of its own (the study's current duration and seeds inherited)."""
+        part, spec = self.spec.parts[name], self.spec
+        update: dict[str, Any] = {k: getattr(part, k) for k in ("seeds", "window", "grid", "sets")
+                                  if getattr(part, k) is not None}
+        if part.duration is not None:
+            update["duration"] = _part_seconds(part.duration, spec.duration)
+        if part.conditions is not None:
+            update["conditions"] = {c: spec.conditions[c] for c in part.conditions}
+        graphs = {g: self.graphs[g] for g in (part.graphs or self.graphs)}
+        return Study(spec.model_copy(update={**update, "parts": {}}), self.file, graphs,
+                     self.raw, self.overlays, _node_cache=self._node_cache, parent=self)
+
+    def axes(self) -> list[str]:
+        """Every grid axis, of the study or of its parts."""
+        grids = [self.spec.grid] + [p.grid or {} for p in self.spec.parts.values()]
+        return list(dict.fromkeys(a for g in grids for a in g))
 
     def template_axes(self) -> set[str]:
         used = set()
@@ -249,6 +339,7 @@ class Study:
         return out + [t.format(**values) for t in self.spec.sets]
 
     _node_cache: dict = field(default_factory=dict)
+    parent: Study | None = None   # the study a part belongs to
 
     def _nodes_of(self, gname: str) -> set[str]:
         if gname not in self._node_cache:
@@ -291,10 +382,13 @@ def _applicable(sets: list[str], nodes: set[str]) -> list[str]:
 
 _FIELDS = {"study": list(StudySpec.model_fields), "condition": list(Condition.model_fields),
            "keep": list(Keep.model_fields), "figure": list(Figure.model_fields),
-           "optimize": list(Optimize.model_fields), "param": list(OptParam.model_fields)}
+           "optimize": list(Optimize.model_fields), "param": list(OptParam.model_fields),
+           "part": list(Part.model_fields)}
 
 
 def _section(loc: tuple) -> str:
+    if loc[:1] == ("parts",) and len(loc) >= 3:
+        return "part"
     if loc[:1] == ("conditions",) and len(loc) >= 3:
         return "condition"
     if loc[:1] in (("keep",), ("figures",)):
@@ -321,8 +415,10 @@ def _problems(exc: ValidationError, raw: LineDict, file: str) -> list[Problem]:
     return problems
 
 
-def load_study(path: str | Path) -> Study:
-    """Parse and check a study file; raises GraphError with every located problem."""
+def load_study(path: str | Path, variables: dict[str, str] | None = None) -> Study:
+    """Parse and check a study file; raises GraphError with every located problem.
+    ``variables`` replace the defaults of the study's ``vars`` (e.g. the folder an earlier
+    stage wrote its maps to)."""
     path = Path(path)
     raw = load_yaml(path)
     file = str(path)
@@ -330,6 +426,7 @@ def load_study(path: str | Path) -> Study:
         spec = StudySpec.model_validate(dict(raw))
     except ValidationError as exc:
         raise GraphError(_problems(exc, raw, file)) from None
+    _substitute(spec, variables or {}, raw, file)
     graphs = spec.graphs if isinstance(spec.graphs, dict) else {
         Path(g).stem: g for g in spec.graphs}
     study = Study(spec, path, {}, raw)
@@ -350,8 +447,62 @@ def load_study(path: str | Path) -> Study:
                                   for i, o in enumerate(own))])
     if problems:
         raise GraphError(problems)
-    _check_references(study, raw, file)
+    if not spec.parts:
+        _check_references(study, raw, file)
+    for name, part in spec.parts.items():
+        _check_part(study, name, part, raw, file)
     return study
+
+
+_VAR = re.compile(r"\$\{([^}]*)\}")
+
+
+def _substitute(spec: StudySpec, given: dict[str, str], raw: LineDict, file: str) -> None:
+    """'${name}' in every set list replaced by the given value or the vars: default."""
+    for name in given:
+        if name not in spec.vars:
+            raise UserError(f"the study declares no variable '{name}'{suggest(name, spec.vars)}"
+                            f" (its vars: {', '.join(spec.vars) or 'none'})", "--var")
+    values = {**spec.vars, **given}
+    lists = [(("sets",), spec.sets)] + [(("conditions", c, "sets"), cond.sets)
+                                        for c, cond in spec.conditions.items()]
+    for pname, part in spec.parts.items():
+        lists.append((("parts", pname, "sets"), part.sets or []))
+    for owner, grid in [((), spec.grid)] + [(("parts", n), p.grid or {})
+                                            for n, p in spec.parts.items()]:
+        lists += [((*owner, "grid", a, case), items) for a, cases in grid.items()
+                  if isinstance(cases, dict) for case, items in cases.items()]
+    problems = []
+    for loc, items in lists:
+        for i, text in enumerate(items):
+            for var in _VAR.findall(text):
+                if var not in values:
+                    problems.append(Problem(file, _line_of(raw, (*loc, i)),
+                                            f"{'.'.join(map(str, loc))}: no variable "
+                                            f"'{var}' in vars:{suggest(var, values)}"))
+            items[i] = _VAR.sub(lambda m: values.get(m.group(1), m.group(0)), text)
+    if problems:
+        raise GraphError(problems)
+
+
+def _check_part(study: Study, name: str, part: Part, raw: LineDict, file: str) -> None:
+    """A part's graph and condition names, then its product checked like a study's."""
+    problems = []
+    for key, known in (("graphs", study.graphs), ("conditions", study.spec.conditions)):
+        for i, item in enumerate(getattr(part, key) or []):
+            if item not in known:
+                problems.append(Problem(file, _line_of(raw, ("parts", name, key, i)),
+                                        f"parts.{name}.{key}: '{item}' is not one of the "
+                                        f"study's {key}{suggest(item, known)}"))
+    if problems:
+        raise GraphError(problems)
+    own = raw.get("parts", {}).get(name)
+    merged = LineDict(raw)   # the part's own lines for what it replaces
+    merged.line, merged.key_lines = raw.line, dict(raw.key_lines)
+    for key in ("grid", "sets"):
+        if isinstance(own, LineDict) and key in own:
+            merged[key], merged.key_lines[key] = own[key], own.key_lines[key]
+    _check_references(study.part_study(name), merged, file)
 
 
 def _overlay_path(study: Study, raw: LineDict, loc: tuple, rel: str,
@@ -411,7 +562,8 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
     for cname, cond in spec.conditions.items():
         for j, item in enumerate(cond.sets):
             head = item.split("=", 1)[0].split(".", 1)[0]
-            if not any(head in study._nodes_of(g) for g in study.graphs):
+            whole = study.parent or study   # a part's condition may be for other parts' graphs
+            if not any(head in whole._nodes_of(g) for g in whole.graphs):
                 problems.append(Problem(file, _line_of(raw, ("conditions", cname, "sets", j)),
                                         f"conditions.{cname}.sets: no graph of the study has "
                                         f"'{head}'"))

@@ -314,11 +314,14 @@ def read_table(out: Path) -> list[dict]:
 
 
 # -- the command -----------------------------------------------------------------------------
-def sweep(study_path: str, out: str | None = None, workers: int | None = None,
+def sweep(study_path: str | Study, out: str | None = None, workers: int | None = None,
           scheduler: str | None = None, resume: bool = False, progress: bool = True,
-          jobs: list[Job] | None = None) -> tuple[Path, list[dict]]:
-    """Run a study; returns the output folder and every row (finished earlier ones included)."""
-    study = load_study(study_path)
+          jobs: list[Job] | None = None,
+          variables: dict[str, str] | None = None) -> tuple[Path, list[dict]]:
+    """Run a study (a file, or one already loaded); returns the output folder and every row
+    (finished earlier ones included). ``variables`` replace the study's ``vars`` defaults."""
+    study = study_path if isinstance(study_path, Study) else load_study(study_path, variables)
+    study_path = str(study.file)
     out_dir = Path(out or Path("runs") / "studies" / study.name)
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = jobs if jobs is not None else study.jobs()
@@ -330,7 +333,7 @@ def sweep(study_path: str, out: str | None = None, workers: int | None = None,
                         "or choose another --out", "--out")
     done = {r["job"] for r in earlier if r.get("status") != "error"}
     todo = [j for j in jobs if j.key not in done]
-    axes = list(study.spec.grid)
+    axes = study.axes()
     bar = _progress(len(jobs), len(jobs) - len(todo), progress)
     rows = [r for r in earlier if r["job"] in {j.key for j in jobs}]
     start = time.perf_counter()
