@@ -7,7 +7,7 @@ graphs: {reflex: ../graphs/reflex.yaml, static: ../graphs/hybrid/model11.yaml,
          adaptive: ../graphs/hybrid/adaptive.yaml}
 duration: 90
 window: [20, 90]
-seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+seeds: [0, 1, 2, 3, 4]   # 90 s runs with their traces kept: five seeds
 conditions:
   clean_to_noise: {noise: "0@0,0.05@30"}
   noise_to_noise_delay: {noise: 0.05, sensor_delay: "0@0,12ms@30"}

@@ -8,10 +8,10 @@
 nodes:
   cpg: null          # the file-driven oscillator and predictor give way (with their edges)
   predictor: null
-  # ratio 0.8 (sigma = 0.8 omega / load; the file-driven cpg uses 0.95): under noise sd(T_st)
-  # 10.0 vs 10.1 ms, under noise + delay 11.8 vs 13.0 ms (seeds 0-4, 64 bins)
-  rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {ratio: 0.8}}
-  # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms)
+  rhythm: {type: cpg.adaptive_phase, lanes: legs}
+  # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms, seeds
+  # 0-4); sigma's ratio stays 0.95: 0.8 gained ~1 ms under noise but made the clean gait
+  # irregular (8.0 vs 1.8 ms)
   learned: {type: cpg.adaptive_predictor, lanes: legs, params: {bins: 64, rate: 0.02}}
 edges:
   - {from: plant.foot_force, to: rhythm.grf}
