@@ -59,17 +59,18 @@ class SpeedGains(Block):
 
 @register
 class OmegaGain(Block):
-    """Stance-rate gain g -> CPG rate gain: the step period follows T(g) = T_st / g + T_sw
-    (the stance sweeps a fixed hip angle at alpha_h g, the swing keeps its rate), so
-    omega (eq. 5.15) scales by T(1) / T(g) = (1 + r) / (1 / g + r), r = T_sw / T_st at g = 1.
+    """Stance-rate gain g -> CPG rate gain T(1) / T(g) = (1 + r) / (1 / g + r), with the step
+    period T(g) = a / g + b (the stance's hip sweep goes with 1 / g, the swing and the wait
+    for the neighbours' touchdown do not) and r = b / a; omega (eq. 5.15) is scaled by it.
     """
 
     type_name = "command.omega_gain"
     kind = "math"
 
     class Params(_P):
-        # graphs/reflex.yaml at gain 1: T_st 0.76 s, T_sw 0.17 s
-        ratio: float = Field(0.22, ge=0.0, le=5.0, description="r = T_sw / T_st at gain 1")
+        # graphs/commanded.yaml, seed 0, clean, t = 10-30 s: stride 1.484 s at g 0.461 and
+        # 0.942 s at g 1 give a 0.463 s, b 0.478 s; g 0.80 and 1.31 are then within 5 %
+        ratio: float = Field(1.03, ge=0.0, le=5.0, description="r = b / a of T(g) = a / g + b")
 
     inputs = {"gain": GAIN}
     outputs = {"omega_gain": GAIN}

@@ -248,7 +248,8 @@ def figures(out: Path, graph: str = "graphs/commanded.yaml") -> int:
 def study_table(results: Path, axis: str) -> list[str]:
     """Markdown rows from a sweep's results.csv: per condition and case, falls, the measured
     speed (mean and range over seeds), its worst error against the command (cases named by
-    the speed) or the gait's worst lag error (cases named trot / walk), and the labels."""
+    the speed), the worst lag error against the gait's pattern (trot unless the case is named
+    trot / walk), and the labels."""
     import csv
 
     with Path(results).open() as f:
@@ -262,13 +263,13 @@ def study_table(results: Path, axis: str) -> list[str]:
         v = [float(r["speed_mps"]) for r in rs if r["speed_mps"]]
         falls = sum(float(r["fell"] or 0) for r in rs)
         labels = sorted({r["gait"] for r in rs})
-        if case in PATTERNS:
-            err = max(lag_error({k: float(r[f"lag.{k}"]) for k in PATTERNS[case]}, case)
-                      for r in rs)
-            worst = f"lags {err:.3f} cycle"
-        else:
+        gait = case if case in PATTERNS else "trot"
+        lag = max(lag_error({k: float(r[f"lag.{k}"]) for k in PATTERNS[gait]}, gait)
+                  for r in rs)
+        worst = f"lags {lag:.3f} cycle"
+        if case not in PATTERNS:
             err = max(abs(x / float(case) - 1.0) for x in v)
-            worst = f"{100 * err:.1f} %"
+            worst = f"speed {100 * err:.1f} %, " + worst
         out.append(f"| {cond} | {case} | {len(rs)} | {falls:.0f} | {np.mean(v):.4f} "
                    f"[{min(v):.4f}, {max(v):.4f}] | {worst} | {', '.join(labels)} |")
     return out

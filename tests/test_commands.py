@@ -35,10 +35,10 @@ def test_speed_gains_invert_the_affine_speed_map(v, mode):
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("g", [0.5, 1.0, 1.4])
 def test_omega_gain_follows_the_step_period(g, mode):
-    """omega scales by T(1) / T(g), T(g) = T_st / g + T_sw."""
-    t_st, t_sw = 0.76, 0.17
-    out = run_block("command.omega_gain", {"ratio": t_sw / t_st}, {"gain": g}, mode=mode)
-    assert out["omega_gain"][0] == pytest.approx((t_st + t_sw) / (t_st / g + t_sw), rel=1e-12)
+    """omega scales by T(1) / T(g), T(g) = a / g + b."""
+    a, b = 0.463, 0.478
+    out = run_block("command.omega_gain", {"ratio": b / a}, {"gain": g}, mode=mode)
+    assert out["omega_gain"][0] == pytest.approx((a + b) / (a / g + b), rel=1e-12)
 
 
 @pytest.mark.parametrize("mode", MODES)
