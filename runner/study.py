@@ -603,7 +603,8 @@ def _check_references(study: Study, raw: LineDict, file: str) -> None:
                     apply_sets(res, sets)
                     build(res)
                 except GraphError as exc:
-                    line = _axis_line(raw, probe, first)
+                    line = (_axis_line(raw, probe, first) if spec.grid  # else the
+                            else _line_of(raw, ("conditions", cname)))  # condition's
                     for p in exc.problems:
                         problems.append(Problem(file, line, f"graph {gname}, condition "
                                                             f"{cname}: {p}"))

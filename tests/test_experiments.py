@@ -115,6 +115,9 @@ def test_vars_replace_defaults_and_a_typo_is_located(tmp_path):
     assert job.sets == (f"predictor.file={tmp_path}/predictor_noise.json",)
     with pytest.raises(UserError, match="no variable 'map'.*did you mean 'maps'"):
         load_study(study, {"map": "x"})
+    with pytest.raises(GraphError, match=r"s.yaml:4: graph m11, condition noise: .*"
+                                         r"predictor_noise.json: cannot read"):
+        load_study(study, {"maps": str(tmp_path / "not_learned_yet")})
     study.write_text(body.replace("${maps}", "${mpas}"))
     with pytest.raises(GraphError, match=r"s.yaml:4: conditions.noise.sets: no variable "
                                          r"'mpas'.*did you mean 'maps'"):
