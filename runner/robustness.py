@@ -40,11 +40,13 @@ PUBLISHED = {
 }
 
 
-def survived(row: dict) -> bool:
-    """A run that lasted, walked on past the feature and kept to its line."""
+def survived(row: dict, max_drift: float | None = MAX_DRIFT_M) -> bool:
+    """A run that lasted, walked on past the feature and kept to its line (``max_drift``
+    None: the line not asked for)."""
     progress, drift = row.get("progress_m"), row.get("y_drift_m")
-    return (row.get("status") == "completed" and progress is not None and drift is not None
-            and progress >= MIN_PROGRESS_M and drift < MAX_DRIFT_M)
+    straight = max_drift is None or (drift is not None and drift < max_drift)
+    return (row.get("status") == "completed" and progress is not None
+            and progress >= MIN_PROGRESS_M and straight)
 
 
 def failure(row: dict) -> str:
@@ -90,27 +92,31 @@ def groups(study: Study) -> list[Group]:
     return list(out.values())
 
 
-def _level_fails(jobs: list[Job], done: dict[str, dict], out: Path, log) -> str:
+def _level_fails(jobs: list[Job], done: dict[str, dict], out: Path, log,
+                 max_drift: float | None = MAX_DRIFT_M) -> str:
     """'' when every seed survives, else why the first seed that did not failed."""
     for job in jobs:
         row = done.get(job.key)
         if row is None:
             row = run_job(job)
+            if row.get("status") == "interrupted":   # a signal: stop here, journal nothing
+                raise KeyboardInterrupt
             append_row(out, row)
             done[job.key] = row
             log(row)
-        if not survived(row):
+        if not survived(row, max_drift):
             return f"{failure(row)}, seed {job.seed}"
     return ""
 
 
-def search(group: Group, done: dict[str, dict], out: Path, log) -> dict:
+def search(group: Group, done: dict[str, dict], out: Path, log,
+           max_drift: float | None = MAX_DRIFT_M) -> dict:
     """Bisection over the levels (assumes a level harder than a failed one fails too)."""
     lo, hi = -1, len(group.levels)          # lo: passes (or none), hi: fails (or none)
     tested = {}
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        why = _level_fails(group.jobs[group.levels[mid]], done, out, log)
+        why = _level_fails(group.jobs[group.levels[mid]], done, out, log, max_drift)
         tested[group.levels[mid]] = why or "ok"
         lo, hi = (lo, mid) if why else (mid, hi)
     return {"graph": group.graph, "condition": group.condition, "feature": group.feature,
@@ -120,8 +126,11 @@ def search(group: Group, done: dict[str, dict], out: Path, log) -> dict:
             "seeds": len(group.jobs[group.levels[0]])}
 
 
-def run_all(out: Path, studies=STUDIES, resume: bool = True) -> Path:
-    """Search every group of the studies; write envelope.json and summary.md into ``out``."""
+def run_all(out: Path, studies=STUDIES, resume: bool = True,
+            max_drift: float | None = MAX_DRIFT_M) -> Path:
+    """Search every group of the studies; write envelope.json and summary.md into ``out``
+    (envelope_nodrift.json and summary_nodrift.md with ``max_drift`` None), after every
+    group, so an interrupted search leaves what it found."""
     out.mkdir(parents=True, exist_ok=True)
     done = {r["job"]: r for r in read_journal(out)} if resume else {}
     start, runs = time.perf_counter(), [0]
@@ -133,16 +142,18 @@ def run_all(out: Path, studies=STUDIES, resume: bool = True) -> Path:
         print(f"  {runs[0]:4d} {point} {row.get('status')} progress {row.get('progress_m')} "
               f"drift {row.get('y_drift_m')} ({row.get('wall_s', 0):.1f} s)", flush=True)
 
+    suffix = "" if max_drift is not None else "_nodrift"
+    summary = out / f"summary{suffix}.md"
     results = []
     for path in studies:
         for group in groups(load_study(path)):
-            results.append(search(group, done, out, log))
-    wall = time.perf_counter() - start
-    write_json(out / "envelope.json", {"results": results, "runs_this_call": runs[0],
-                                       "wall_s": wall})
-    summary = out / "summary.md"
-    write_text(summary, table(results) + f"\n{runs[0]} runs in {wall / 60:.1f} min "
-                                         "(this call)\n")
+            results.append(search(group, done, out, log, max_drift))
+            wall = time.perf_counter() - start
+            write_json(out / f"envelope{suffix}.json",
+                       {"results": results, "max_drift_m": max_drift,
+                        "runs_this_call": runs[0], "wall_s": wall})
+            write_text(summary, table(results) + f"\n{runs[0]} runs in {wall / 60:.1f} min "
+                                                 "(this call)\n")
     return summary
 
 
