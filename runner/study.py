@@ -247,6 +247,7 @@ class Job:
     overlays: tuple[str, ...] = ()   # absolute paths, merged onto the graph in order
     pushes: tuple[str, ...] = ()     # --push texts, grid fields filled
     part: str | None = None          # the part of a study with parts (not in the key)
+    source: str = ""                 # hash of the graph's files (extends chain, overlays)
 
     @property
     def key(self) -> str:
@@ -257,6 +258,7 @@ class Job:
             data.append(list(self.overlays))
         if self.pushes:   # likewise
             data.append(["pushes", *self.pushes])
+        data.append(["source", self.source])   # an edited graph file is a new job
         return hashlib.sha256(json.dumps(data, default=str).encode()).hexdigest()[:16]
 
     def columns(self) -> dict[str, Any]:
@@ -298,8 +300,18 @@ class Study:
                                        tuple(cond_sets + self.point_sets(point)), cond.noise,
                                        cond.sensor_delay, cond.terrain, self.spec.duration,
                                        self.spec.window, self.overlays.get(gname, ()),
-                                       _fill(cond.pushes, point)))
+                                       _fill(cond.pushes, point), source=self._source(gname)))
         return out
+
+    def _source(self, gname: str) -> str:
+        """A hash of the text of every file the graph is read from, so that --resume reruns
+        the jobs of a graph edited since (files its parameters name are not covered)."""
+        if gname not in self._source_cache:
+            digest = hashlib.sha256()
+            for f in self.resolve(gname).files:
+                digest.update(Path(f).read_bytes())
+            self._source_cache[gname] = digest.hexdigest()[:16]
+        return self._source_cache[gname]
 
     def part_study(self, name: str) -> Study:
         """A part as a study of its own (the study's current duration and seeds inherited)."""
@@ -312,7 +324,8 @@ class Study:
             update["conditions"] = {c: spec.conditions[c] for c in part.conditions}
         graphs = {g: self.graphs[g] for g in (part.graphs or self.graphs)}
         return Study(spec.model_copy(update={**update, "parts": {}}), self.file, graphs,
-                     self.raw, self.overlays, _node_cache=self._node_cache, parent=self)
+                     self.raw, self.overlays, _node_cache=self._node_cache, parent=self,
+                     _source_cache=self._source_cache)
 
     def axes(self) -> list[str]:
         """Every grid axis, of the study or of its parts."""
@@ -340,6 +353,7 @@ class Study:
 
     _node_cache: dict = field(default_factory=dict)
     parent: Study | None = None   # the study a part belongs to
+    _source_cache: dict = field(default_factory=dict)
 
     def _nodes_of(self, gname: str) -> set[str]:
         if gname not in self._node_cache:

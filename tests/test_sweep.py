@@ -168,3 +168,19 @@ def read_table_named(out: Path, name: str) -> list[dict]:
     import pyarrow.parquet as pq
 
     return pq.read_table(out / f"{name}.parquet").to_pylist()
+
+
+def test_an_edited_graph_file_gives_new_job_keys(tmp_path):
+    """--resume must not reuse rows of a graph changed since: the key covers its files'
+    text (the extends chain included), and nothing else moves it."""
+    base = tmp_path / "base.yaml"
+    base.write_text((Path("graphs") / "reflex.yaml").read_text().replace(
+        "extends: base.yaml", f"extends: {Path('graphs/base.yaml').resolve()}"))
+    child = tmp_path / "child.yaml"
+    child.write_text("extends: base.yaml\n")
+    study = tmp_path / "s.yaml"
+    study.write_text("graphs: {g: child.yaml}\nduration: 1\n")
+    first = [j.key for j in load_study(study).jobs()]
+    assert first == [j.key for j in load_study(study).jobs()]
+    base.write_text(base.read_text().replace("threshold: 8.0", "threshold: 8.5"))
+    assert [j.key for j in load_study(study).jobs()] != first
