@@ -190,47 +190,53 @@ def table(results: list[dict]) -> str:
     return "".join(lines)
 
 
-def figure(envelope: Path, png: Path) -> Path:
+def figure(envelope: Path, png: Path, lenient: Path | None = None) -> Path:
     """Bars per controller: each feature's largest surviving level as a share of the
-    hardest level tried (its value written on the bar), clean beside noise + delay."""
+    hardest level tried (its value written on the bar), clean beside noise + delay; a second
+    row for the envelope without the drift test when ``lenient`` is given."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
-    results = json.loads(Path(envelope).read_text())["results"]
-    graphs = list(dict.fromkeys(r["graph"] for r in results))
-    conds = list(dict.fromkeys(r["condition"] for r in results))
-    feats = [f for f in FEATURES if f != "flat" and any(r["feature"] == f for r in results)]
-    by = {(r["feature"], r["graph"], r["condition"]): r for r in results}
-    fig, axes = plt.subplots(1, len(graphs), figsize=(4.2 * len(graphs), 3.6), sharey=True)
+    rows = [("drift counted", envelope)] + ([("drift not counted", lenient)] if lenient else [])
+    first = json.loads(Path(envelope).read_text())["results"]
+    graphs = list(dict.fromkeys(r["graph"] for r in first))
+    conds = list(dict.fromkeys(r["condition"] for r in first))
+    feats = [f for f in FEATURES if f != "flat" and any(r["feature"] == f for r in first)]
+    fig, axes = plt.subplots(len(rows), len(graphs), figsize=(4.2 * len(graphs),
+                                                              3.4 * len(rows)),
+                             sharey=True, squeeze=False)
     width = 0.8 / max(len(conds), 1)
-    for ax, g in zip(np.atleast_1d(axes), graphs, strict=True):
-        for k, c in enumerate(conds):
-            xs, hs, texts = [], [], []
-            for i, f in enumerate(feats):
-                r = by.get((f, g, c))
-                if r is None:
-                    continue
-                rank = r["levels"].index(r["largest"]) + 1 if r["largest"] is not None else 0
-                xs.append(i + (k - (len(conds) - 1) / 2) * width)
-                hs.append(rank / len(r["levels"]))
-                texts.append(_cell(r).replace(" cm", "").replace(" deg", "°")
-                             .replace(" N s", ""))
-            bars = ax.bar(xs, hs, width, label=c)
-            for b, t in zip(bars, texts, strict=True):
-                ax.text(b.get_x() + b.get_width() / 2, max(b.get_height(), 0.02) + 0.02, t,
-                        ha="center", va="bottom", fontsize=6, rotation=90)
-        ax.set_xticks(range(len(feats)))
-        ax.set_xticklabels([f"{FEATURES[f][0]}\n[{FEATURES[f][1] or '-'}]" for f in feats],
-                           rotation=60, fontsize=7)
-        ax.set_ylim(0, 1.45)
-        ax.set_title(g)
-    np.atleast_1d(axes)[0].set_ylabel("largest level survived (share of hardest tried)")
-    np.atleast_1d(axes)[0].legend(fontsize=7, loc="upper left")
+    for row_axes, (label, path) in zip(axes, rows, strict=True):
+        results = json.loads(Path(path).read_text())["results"]
+        by = {(r["feature"], r["graph"], r["condition"]): r for r in results}
+        for ax, g in zip(row_axes, graphs, strict=True):
+            for k, c in enumerate(conds):
+                xs, hs, texts = [], [], []
+                for i, f in enumerate(feats):
+                    r = by.get((f, g, c))
+                    if r is None:
+                        continue
+                    rank = r["levels"].index(r["largest"]) + 1 if r["largest"] is not None \
+                        else 0
+                    xs.append(i + (k - (len(conds) - 1) / 2) * width)
+                    hs.append(rank / len(r["levels"]))
+                    texts.append(_cell(r).replace(" cm", "").replace(" deg", "")
+                                 .replace(" N s", ""))
+                bars = ax.bar(xs, hs, width, label=c, color=f"C{k}")
+                for b, t in zip(bars, texts, strict=True):
+                    ax.text(b.get_x() + b.get_width() / 2, max(b.get_height(), 0.02) + 0.02, t,
+                            ha="center", va="bottom", fontsize=6, rotation=90)
+            ax.set_xticks(range(len(feats)))
+            ax.set_xticklabels([f"{FEATURES[f][0]}\n[{FEATURES[f][1] or '-'}]" for f in feats],
+                               rotation=60, fontsize=7)
+            ax.set_ylim(0, 1.45)
+            ax.set_title(f"{g}, {label}", fontsize=9)
+        row_axes[0].set_ylabel("largest level survived\n(share of hardest tried)", fontsize=8)
+    axes[0][0].legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     png.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=100)
     plt.close(fig)
     return png
