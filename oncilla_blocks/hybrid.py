@@ -161,7 +161,7 @@ class PhaseOscillator(Block):
         return phi
 
     @staticmethod
-    def update(phi, grf, omega_gain, omega, sigma, start, t, dt):
+    def update(phi, grf, omega, sigma, start, t, dt, omega_gain):
         rate = (omega * omega_gain - sigma * grf * math.cos(phi)) * (t >= start)
         nxt = phi + dt * rate
         return nxt - TWO_PI * math.floor(nxt / TWO_PI)

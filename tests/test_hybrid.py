@@ -40,7 +40,7 @@ def test_the_other_root_is_unstable():
     unstable = math.acos(omega / (sigma * n))
     phi = unstable + 1e-3
     for _ in range(5000):
-        phi = PhaseOscillator.update(phi, n, omega, sigma, 0.0, 1.0, 1e-3)
+        phi = PhaseOscillator.update(phi, n, omega, sigma, 0.0, 1.0, 1e-3, 1.0)
     assert abs(phi - unstable) > 0.5
     assert phi == pytest.approx(TWO_PI - unstable, abs=1e-3)
 
@@ -53,7 +53,7 @@ def test_figure_5_7_scenario():
     phi, out = 0.0, []
     for k in range(len(t)):
         out.append(phi)
-        phi = PhaseOscillator.update(phi, grf[k], omega, sigma, 0.0, t[k], dt)
+        phi = PhaseOscillator.update(phi, grf[k], omega, sigma, 0.0, t[k], dt, 1.0)
     out = np.array(out)
     free = cpg_periods(out[t < 2.5, None], dt)[0]
     assert free.mean() == pytest.approx(1.0, rel=2e-3)                 # (1) period 1 s
