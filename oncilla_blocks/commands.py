@@ -2,11 +2,12 @@
 from above and changed while walking.
 
 The commands themselves are ``schedule`` signals (blocks/stdlib.py): a speed in m/s and a
-gait code (0 trot, 1 lateral-sequence walk). The blocks here map them onto signals the reflex
-network already reads: a gain on the hip's stance rate (joint.hip ``stance_gain``), a gain
-on the CPGs' intrinsic rate (cpg.phase ``omega_gain``) and the gains of the coordination
-pathways (the load pathway into liftoff, a diagonal liftoff coupling). Edge weights stay
-constants; every online change travels as a signal.
+gait code (0 trot, 1 lateral-sequence walk, 2 pace). The blocks here map them onto signals
+the reflex network already reads: gains on the hip's stance and swing rates (joint.hip
+``stance_gain``, ``swing_gain``), a gain on the CPGs' intrinsic rate (cpg.phase
+``omega_gain``) and the gains of the coordination pathways (the load pathway into liftoff,
+diagonal and ipsilateral liftoff couplings). Edge weights stay constants; every online
+change travels as a signal.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ from blocks import Block, Port, register
 
 SPEED = Port(unit="m/s", range=(0.0, 0.3), doc="commanded forward speed")
 GAIN = Port(unit="1", range=(0.0, 2.0))
-GAIT = Port(unit="1", range=(0.0, 1.0), doc="gait code: 0 trot, 1 lateral-sequence walk")
 
 
 class _P(BaseModel):
@@ -82,17 +82,18 @@ class OmegaGain(Block):
 
 @register
 class GaitGains(Block):
-    """Gait code c (0 trot, 1 lateral-sequence walk) -> coordination gains, each moving
-    linearly between its trot and walk value: w = w_trot + clip(c, 0, 1) (w_walk - w_trot);
-    the diagonal excitation is scaled by clip((fade_to - v) / (fade_to - fade_from), 0, 1),
-    v the speed command.
+    """Gait code c (0 trot, 1 lateral-sequence walk, 2 pace) -> coordination gains, each
+    piecewise linear in c through its value per gait: with a = clip(c, 0, 1) and
+    b = clip(c - 1, 0, 1), w = w_trot + a (w_walk - w_trot) + b (w_pace - w_walk).
 
     ``load`` gates the load pathway into liftoff (section 7.1.1: the trot of experiment A
-    needs it, without it the network walks, experiment B); ``diag_exc`` and ``diag_inh``
-    let a leg in swing excite or inhibit its diagonal partner's liftoff (Figs. 5.4-5.5 have
-    the ipsilateral and contralateral inhibition only): excitation pulls diagonal pairs
-    together (trot), inhibition keeps them apart (a four-beat walk). ``scale`` is the
-    stride factor command.speed_gains applies: the walk covers less ground per hip sweep.
+    needs it, without it the network walks, experiment B). ``diag_exc`` and ``diag_inh`` let a
+    leg in swing excite or inhibit its diagonal partner's liftoff, ``ipsi_exc`` its
+    ipsilateral neighbour's, and ``ipsi_cancel`` cancels the ipsilateral inhibition of Fig. 5.4
+    (1 = gone): excitation pulls a pair together, inhibition keeps it apart. The trot's
+    diagonal excitation is scaled by clip((fade_to - v) / (fade_to - fade_from), 0, 1), v the
+    speed command. ``scale`` is the stride factor command.speed_gains applies: the walk and
+    the pace cover less ground per hip sweep than the trot.
     """
 
     type_name = "command.gait_gains"
@@ -101,36 +102,42 @@ class GaitGains(Block):
     class Params(_P):
         load_trot: float = Field(1.0, ge=0.0, le=1.0, description="load pathway gain, trot")
         load_walk: float = Field(0.0, ge=0.0, le=1.0, description="load pathway gain, walk")
-        exc_trot: float = Field(0.0, ge=0.0, le=2.0, description="diagonal excitation, trot")
-        exc_walk: float = Field(0.0, ge=0.0, le=2.0, description="diagonal excitation, walk")
-        inh_trot: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, trot")
-        inh_walk: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, walk")
+        load_pace: float = Field(1.0, ge=0.0, le=1.0, description="load pathway gain, pace")
         # the diagonal excitation holds the trot under noise + delay at low speed, but pulls
         # the hind legs ahead above ~0.14 m/s (docs/RESULTS.md): it fades out with speed
-
+        exc_trot: float = Field(0.0, ge=0.0, le=2.0, description="diagonal excitation, trot")
+        inh_walk: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, walk")
+        inh_pace: float = Field(0.0, ge=0.0, le=2.0, description="diagonal inhibition, pace")
+        ipsi_pace: float = Field(0.0, ge=0.0, le=2.0, description="ipsilateral excitation, pace")
         fade_from: float = Field(0.123, ge=0.0, le=0.5,
                                  description="speed above which the excitation fades [m/s]")
         fade_to: float = Field(0.153, ge=0.0, le=0.5,
                                description="speed at which the excitation is gone [m/s]")
-        # graphs/commanded.yaml at 0.10 m/s, seeds 0-4: the walk made 0.0923 m/s clean where
-        # the trot made 0.1014 (docs/RESULTS.md, "Descending commands")
-        scale_trot: float = Field(1.0, ge=0.5, le=1.5, description="stride factor, trot")
+        # graphs/commanded.yaml at 0.10 m/s: the walk made 0.0923 m/s clean where the trot
+        # made 0.1014 (docs/RESULTS.md, "Descending commands")
         scale_walk: float = Field(1.08, ge=0.5, le=1.5, description="stride factor, walk")
+        # the pace made 0.085-0.087 m/s at 0.10 under noise + delay (seeds 0-1)
+        scale_pace: float = Field(1.15, ge=0.5, le=1.5, description="stride factor, pace")
 
-    inputs = {"gait": GAIT,
+    inputs = {"gait": Port(unit="1", range=(0.0, 2.0),
+                           doc="gait code: 0 trot, 1 lateral-sequence walk, 2 pace"),
               "speed": Port(unit="m/s", range=(0.0, 0.3), default=0.1234,
                             doc="the speed command")}
-    outputs = {"load": GAIN, "diag_exc": GAIN, "diag_inh": GAIN, "scale": GAIN}
+    outputs = {"load": GAIN, "diag_exc": GAIN, "diag_inh": GAIN, "ipsi_exc": GAIN,
+               "ipsi_cancel": GAIN, "scale": GAIN}
 
     @staticmethod
-    def output(gait, speed, load_trot, load_walk, exc_trot, exc_walk, inh_trot, inh_walk,
-               fade_from, fade_to, scale_trot, scale_walk):
-        c = min(1.0, max(0.0, gait))
+    def output(gait, speed, load_trot, load_walk, load_pace, exc_trot, inh_walk, inh_pace,
+               ipsi_pace, fade_from, fade_to, scale_walk, scale_pace):
+        a = min(1.0, max(0.0, gait))
+        b = min(1.0, max(0.0, gait - 1.0))
         fade = min(1.0, max(0.0, (fade_to - speed) / max(fade_to - fade_from, 1e-9)))
-        return (load_trot + c * (load_walk - load_trot),
-                (exc_trot + c * (exc_walk - exc_trot)) * fade,
-                inh_trot + c * (inh_walk - inh_trot),
-                scale_trot + c * (scale_walk - scale_trot))
+        return (load_trot + a * (load_walk - load_trot) + b * (load_pace - load_walk),
+                exc_trot * (1.0 - a) * fade,
+                a * inh_walk + b * (inh_pace - inh_walk),
+                b * ipsi_pace,
+                b,
+                1.0 + a * (scale_walk - 1.0) + b * (scale_pace - scale_walk))
 
 
 @register

@@ -31,9 +31,11 @@ from oncilla_blocks.analysis import (
 
 # the patterns of the gaits the commands select (lags of FR, HL, HR after FL, in cycles)
 PATTERNS = {"trot": {"FL-FR": 0.5, "FL-HL": 0.5, "FL-HR": 0.0},
-            "walk": {"FL-FR": 0.5, "FL-HL": 0.75, "FL-HR": 0.25}}
-LABELS = {"trot": ("trot", "walking trot"), "walk": ("lateral-sequence walk",)}
-GAIT_CODES = {0.0: "trot", 1.0: "walk"}   # the gait schedule's values (commands.GaitGains)
+            "walk": {"FL-FR": 0.5, "FL-HL": 0.75, "FL-HR": 0.25},
+            "pace": {"FL-FR": 0.5, "FL-HL": 0.0, "FL-HR": 0.5}}
+LABELS = {"trot": ("trot", "walking trot"), "walk": ("lateral-sequence walk",),
+          "pace": ("pace",)}
+GAIT_CODES = {0.0: "trot", 1.0: "walk", 2.0: "pace"}   # the gait schedule's values
 
 
 @dataclass
@@ -205,16 +207,17 @@ DEMO = ["speed.times=[0,10,16,26,26,44]", "speed.values=[0.08,0.08,0.15,0.15,0.1
         "speed.ramp=true", "gait.times=[0,32,44]", "gait.values=[0,1,0]"]
 DEMO_S = 56.0
 STEP = ["speed.times=[0,15]", "speed.values=[{a},{b}]"]
-SWITCH = ["speed.values=[0.10]", "gait.times=[0,10,25]", "gait.values=[0,1,0]"]
+SWITCH = ["speed.values=[0.10]", "gait.times=[0,10,25]", "gait.values=[0,{code},0]"]
 CONDITIONS = {"clean": (0.0, "0"), "noise + delay": (0.05, "12ms")}
 
 
 def transitions(graph: str, seeds: list[int]) -> list[str]:
-    """Markdown rows: settling after speed steps, completion of trot -> walk -> trot."""
+    """Markdown rows: settling after speed steps, completion of trot -> walk -> trot and
+    trot -> pace -> trot."""
     rows = ["| condition | seed | 0.08 -> 0.14: to command (s) | to final (s) | final error "
             "(%) | 0.14 -> 0.08: to command (s) | to final (s) | final error (%) "
-            "| trot -> walk (s) | walk -> trot (s) | falls |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+            "| trot -> walk (s) | walk -> trot (s) | trot -> pace (s) | pace -> trot (s) "
+            "| falls |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for cond, (noise, delay) in CONDITIONS.items():
         for seed in seeds:
             cells, falls = [], 0
@@ -225,9 +228,12 @@ def transitions(graph: str, seeds: list[int]) -> list[str]:
                 final = speed_over(run, 20.0, 30.0)
                 cells += [settle_time(run, 15.0, b), settle_time(run, 15.0, final),
                           100.0 * (final / b - 1.0)]
-            run = simulate(graph, SWITCH, 40.0, seed, noise, delay)
-            falls += run.status == "fell"
-            cells += [switch_time(run, 10.0, "walk", until=25.0), switch_time(run, 25.0, "trot")]
+            for code, gait in ((1, "walk"), (2, "pace")):
+                run = simulate(graph, [x.format(code=code) for x in SWITCH], 40.0, seed,
+                               noise, delay)
+                falls += run.status == "fell"
+                cells += [switch_time(run, 10.0, gait, until=25.0),
+                          switch_time(run, 25.0, "trot")]
             rows.append(f"| {cond} | {seed} | " + " | ".join(f"{c:.1f}" for c in cells)
                         + f" | {falls} |")
     return rows

@@ -43,18 +43,21 @@ def test_omega_gain_follows_the_step_period(g, mode):
 
 @pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("code,speed", [(0.0, 0.1), (1.0, 0.13), (0.25, 0.14), (-1.0, 0.05),
-                                        (2.0, 0.2)])
-def test_gait_gains_interpolate_and_fade(code, speed, mode):
-    p = {"load_trot": 1.0, "load_walk": 0.0, "exc_trot": 0.15, "exc_walk": 0.05,
-         "inh_trot": 0.0, "inh_walk": 0.8, "fade_from": 0.123, "fade_to": 0.153,
-         "scale_trot": 1.0, "scale_walk": 1.08}
+                                        (1.5, 0.1), (2.0, 0.2), (3.0, 0.1)])
+def test_gait_gains_are_piecewise_linear_through_the_gaits(code, speed, mode):
+    gaits = {"trot": (1.0, 0.15, 0.0, 0.0, 0.0, 1.0), "walk": (0.0, 0.0, 0.4, 0.0, 0.0, 1.08),
+             "pace": (1.0, 0.0, 1.0, 0.3, 1.0, 1.15)}   # load, exc, inh, ipsi, cancel, scale
+    p = {"load_trot": 1.0, "load_walk": 0.0, "load_pace": 1.0, "exc_trot": 0.15,
+         "inh_walk": 0.4, "inh_pace": 1.0, "ipsi_pace": 0.3, "fade_from": 0.123,
+         "fade_to": 0.153, "scale_walk": 1.08, "scale_pace": 1.15}
     out = run_block("command.gait_gains", p, {"gait": code, "speed": speed}, mode=mode)
-    c = min(1.0, max(0.0, code))
-    fade = min(1.0, max(0.0, (0.153 - speed) / 0.03))
-    assert out["load"][0] == pytest.approx(1.0 - c, abs=1e-15)
-    assert out["diag_exc"][0] == pytest.approx((0.15 - 0.1 * c) * fade, abs=1e-15)
-    assert out["diag_inh"][0] == pytest.approx(0.8 * c, abs=1e-15)
-    assert out["scale"][0] == pytest.approx(1.0 + 0.08 * c, abs=1e-15)
+    c = min(2.0, max(0.0, code))
+    lo, hi, f = (("trot", "walk", c) if c <= 1.0 else ("walk", "pace", c - 1.0))
+    want = [x + f * (y - x) for x, y in zip(gaits[lo], gaits[hi], strict=True)]
+    want[1] *= min(1.0, max(0.0, (0.153 - speed) / 0.03))
+    got = [out[k][0] for k in ("load", "diag_exc", "diag_inh", "ipsi_exc", "ipsi_cancel",
+                               "scale")]
+    assert got == pytest.approx(want, abs=1e-15)
 
 
 @pytest.mark.parametrize("mode", MODES)

@@ -8,14 +8,17 @@ maps:
   diagonal: {FL: HR, FR: HL, HL: FR, HR: FL}
 nodes:
   speed: {type: schedule, params: {times: [0.0], values: [0.1234]}}   # [m/s]
-  gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk
+  gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk, 2 pace
   speed_gains: {type: command.speed_gains}
-  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4}}
+  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4,
+                                            inh_pace: 1.0, ipsi_pace: 0.3}}
   omega_gain:  {type: command.omega_gain}
   pep_unloaded: null
   unloading: {type: command.gated_unloading, lanes: legs}
   diag_exc: {type: product, lanes: legs}
   diag_inh: {type: product, lanes: legs}
+  ipsi_exc: {type: product, lanes: legs}
+  ipsi_cancel: {type: product, lanes: legs}
 edges:
   - {from: speed.y, to: speed_gains.speed}
   - {from: speed_gains.stance, to: hip.stance_gain}
@@ -35,3 +38,10 @@ edges:
   - {from: mu_gc.not_mu, to: diag_inh.a, map: diagonal}
   - {from: gait_gains.diag_inh, to: diag_inh.b}
   - {from: diag_inh.y, to: liftoff.inh, name: diag_inhibits_liftoff}
+  - {from: mu_gc.not_mu, to: ipsi_exc.a, map: ipsilateral}
+  - {from: gait_gains.ipsi_exc, to: ipsi_exc.b}
+  - {from: ipsi_exc.y, to: liftoff.exc, name: ipsi_excites_liftoff}
+  # the pace cancels Fig. 5.4's ipsilateral inhibition (inh_ipsi, weight 1) with its negative
+  - {from: mu_gc.not_mu, to: ipsi_cancel.a, map: ipsilateral}
+  - {from: gait_gains.ipsi_cancel, to: ipsi_cancel.b}
+  - {from: ipsi_cancel.y, to: liftoff.inh, weight: -1, name: ipsi_inhibition_cancelled}
