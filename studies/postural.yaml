@@ -10,9 +10,11 @@ graphs:
   tonic: {file: ../graphs/reflex.yaml, overlays: [../graphs/overlays/tonic.yaml]}
 duration: 60
 seeds: [0, 1, 2, 3, 4]
+# the start x drawn per seed (as studies/robustness_terrain.yaml), so clean seeds meet the
+# feature at other gait phases too
 conditions:
-  clean: {}
-  noise_delay: {noise: 0.05, sensor_delay: 12ms}
+  clean: {sets: [plant.start_jitter=0.15]}
+  noise_delay: {noise: 0.05, sensor_delay: 12ms, sets: [plant.start_jitter=0.15]}
 grid:
   case:                    # hole width across the path (15 cm deep), side slope (left up)
     hole_3cm: [plant.terrain=hole, plant.hole_width=0.03]
