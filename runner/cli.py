@@ -12,6 +12,7 @@ library at the top, so a signal that comes while the rest is imported is handled
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -620,6 +621,10 @@ def _boundary(args, exc: BaseException) -> int:
         return EXIT_INTERRUPTED
     if isinstance(exc, SystemExit):  # --help, or a command that exits on purpose
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    if isinstance(exc, BrokenPipeError):  # `blocks list | head`: the reader has had enough
+        with contextlib.suppress(OSError):
+            sys.stdout = open(os.devnull, "w")   # noqa: SIM115 - no flush error at exit
+        return 0
     cleanup = getattr(args, "on_error", None)
     if cleanup is not None:
         cleanup()

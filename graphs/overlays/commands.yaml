@@ -1,0 +1,46 @@
+# Overlay: descending speed and gait commands (issue 14, the thesis's future work) for the
+# reflex network of reflex.yaml and every controller built on it: a speed (m/s) and a gait
+# code (0 trot, 1 lateral-sequence walk, 2 pace), each a schedule (constant, stepped or
+# ramped), mapped onto signals the network already reads. graphs/commanded.yaml and
+# graphs/hybrid/commanded.yaml take it; change the commands from the command line, e.g.
+#   --set speed.times=[0,30] --set speed.values=[0.08,0.14] --set gait.values=[1]
+maps:
+  diagonal: {FL: HR, FR: HL, HL: FR, HR: FL}
+nodes:
+  speed: {type: schedule, params: {times: [0.0], values: [0.1234]}}   # [m/s]
+  gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk, 2 pace
+  speed_gains: {type: command.speed_gains}
+  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4,
+                                            inh_pace: 1.0, ipsi_pace: 0.3}}
+  # the load pathway into liftoff, gated by the gait (k = 1 is experiment A's product)
+  pep_unloaded: null
+  unloading: {type: command.gated_unloading, lanes: legs}
+  # a leg's liftoff excited or inhibited by its diagonal partner's swing, gated by the gait
+  diag_exc: {type: product, lanes: legs}
+  diag_inh: {type: product, lanes: legs}
+  ipsi_exc: {type: product, lanes: legs}
+  ipsi_cancel: {type: product, lanes: legs}
+edges:
+  - {from: speed.y, to: speed_gains.speed}
+  - {from: speed_gains.stance, to: hip.stance_gain}
+  - {from: speed_gains.swing, to: hip.swing_gain}
+  - {from: speed.y, to: gait_gains.speed}
+  - {from: gait_gains.scale, to: speed_gains.scale}
+  - {from: gait.y, to: gait_gains.gait}
+  - {from: mu_pep.mu, to: unloading.pep}
+  - {from: mu_load.mu, to: unloading.load}
+  - {from: gait_gains.load, to: unloading.gain}
+  - {from: unloading.y, to: liftoff.exc}
+  - {from: mu_gc.not_mu, to: diag_exc.a, map: diagonal}
+  - {from: gait_gains.diag_exc, to: diag_exc.b}
+  - {from: diag_exc.y, to: liftoff.exc, name: diag_excites_liftoff}
+  - {from: mu_gc.not_mu, to: diag_inh.a, map: diagonal}
+  - {from: gait_gains.diag_inh, to: diag_inh.b}
+  - {from: diag_inh.y, to: liftoff.inh, name: diag_inhibits_liftoff}
+  - {from: mu_gc.not_mu, to: ipsi_exc.a, map: ipsilateral}
+  - {from: gait_gains.ipsi_exc, to: ipsi_exc.b}
+  - {from: ipsi_exc.y, to: liftoff.exc, name: ipsi_excites_liftoff}
+  # the pace cancels Fig. 5.4's ipsilateral inhibition (inh_ipsi, weight 1) with its negative
+  - {from: mu_gc.not_mu, to: ipsi_cancel.a, map: ipsilateral}
+  - {from: gait_gains.ipsi_cancel, to: ipsi_cancel.b}
+  - {from: ipsi_cancel.y, to: liftoff.inh, weight: -1, name: ipsi_inhibition_cancelled}
