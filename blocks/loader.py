@@ -351,15 +351,15 @@ def _overlay(res: Resolved, spec: GraphSpec, raw: LineDict, file: str) -> None:
                                     f"remove_edges: no base edge '{ref}'{suggest(ref, known)}"))
             continue
         del base.edges[idx]
-    inherited = base.edges[:]  # only the base's own edges can be replaced, never siblings
+    # only the base's own edges can be replaced, never siblings; they keep their positions
+    # (new edges are appended), so an index into ``inherited`` is one into ``base.edges``
+    inherited = base.edges[:]
     for i, edge in enumerate(spec.edges):
         where = (file, _where_of(raw, "edges", i))
         if edge.name:
             idx = _find_edge(inherited, edge.name)
         else:
             idx = _find_edge(inherited, edge_key(edge))
-        if idx is not None:
-            idx = base.edges.index(inherited[idx])
         if idx is None:
             base.edges.append(edge.located(where, _key_lines(raw, i)))
         else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -111,3 +112,15 @@ def test_sibling_edges_with_one_pair_and_two_maps_both_survive(graph_file):
                        "child.yaml")
     g = load(child)
     assert [e.name for e in g.edges if e.dst == "s"] == ["a", "b"]
+
+
+def test_a_child_overriding_one_base_edge_twice_keeps_the_last(tmp_path):
+    """Found by the fuzz test: the second override of the same base edge raised ValueError."""
+    from blocks.loader import resolve
+
+    child = tmp_path / "child.yaml"
+    child.write_text(f"extends: {Path('graphs/hybrid/model11.yaml').resolve()}\nedges:\n"
+                     "  - {from: stance.psi, to: hip.stance, name: drive_stance, weight: 2}\n"
+                     "  - {from: stance.psi, to: hip.stance, name: drive_stance, weight: 3}\n")
+    edges = [e for e in resolve(child).spec.edges if e.name == "drive_stance"]
+    assert len(edges) == 1 and edges[0].weight == 3 and edges[0].from_ == "stance.psi"
