@@ -2,7 +2,7 @@
 
 from blocks.visualize import prefer_kind_order
 
-from . import commands, hybrid, neurons, plant, postural  # noqa: F401
+from . import commands, hybrid, neurons, plant, postural, pushes  # noqa: F401
 
 # diagram columns for the thesis's network, left to right (Figs. 5.3-5.8)
 prefer_kind_order([["plant", "source", "sensor"], ["interneuron"], ["math"],
