@@ -266,6 +266,16 @@ def resolve(path: str | Path, sets: list[str] | None = None,
         raise GraphError([Problem(str(path), None, f"'extends' forms a cycle: {cycle}")])
     spec, raw = _load_one(path)
     file = str(path)
+    if spec.fits is not None and spec.extends is None:   # an overlay loaded by itself
+        base_path = real.parent / spec.fits
+        why = _base_problem(base_path, spec.fits, "fits")
+        if why:
+            raise GraphError([Problem(file, _where_of(raw, "fits"), why)])
+        res = apply_overlays(resolve(base_path, None, (*_chain, real)), [path])
+        res.file = file
+        if sets:
+            apply_sets(res, sets)
+        return res
     if spec.extends is not None:
         base_path = real.parent / spec.extends
         why = _base_problem(base_path, spec.extends)
@@ -502,6 +512,7 @@ def apply_sets(res: Resolved, sets: list[str]) -> None:
 
 def resolved_yaml(res: Resolved) -> str:
     """The resolved graph as YAML, as written to a run folder."""
-    data = res.spec.model_dump(by_alias=True, exclude={"extends", "remove_edges", "overlays"},
+    data = res.spec.model_dump(by_alias=True,
+                               exclude={"extends", "remove_edges", "overlays", "fits"},
                                exclude_defaults=False)
     return yaml.safe_dump(data, sort_keys=False)

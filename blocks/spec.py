@@ -75,6 +75,10 @@ class GraphSpec(_Strict):
     """A whole graph file, after ``extends`` is resolved."""
 
     extends: str | None = Field(None, description="base graph file, relative to this one")
+    fits: str | None = Field(None, description="an overlay's graph, relative to this file: "
+                                              "loaded by itself, the overlay is that graph "
+                                              "with the overlay merged on (so it validates "
+                                              "and runs); merged as an overlay, it is ignored")
     overlays: list[str] = Field(default_factory=list,
                                 description="overlay files merged onto the base before this "
                                             "file, relative to this one (needs extends)")

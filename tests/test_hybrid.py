@@ -237,15 +237,18 @@ def test_blend_confidence_scales_the_share():
 
 def test_a_graph_file_overlay_equals_the_command_line_overlay(tmp_path, capsys):
     """graphs/hybrid/adaptive.yaml (model 11 + overlays: [adaptive]) is model 11 with
-    --overlay graphs/overlays/adaptive.yaml; overlays without a base are refused at the line."""
+    --overlay graphs/overlays/adaptive.yaml, and the overlay loaded by itself (its fits:);
+    overlays without a base are refused at the line."""
     from blocks.loader import apply_overlays, resolve
     from runner.cli import main
 
     a = resolve("graphs/hybrid/adaptive.yaml").spec
     b = apply_overlays(resolve("graphs/hybrid/model11.yaml"),
                        ["graphs/overlays/adaptive.yaml"]).spec
-    assert a.nodes == b.nodes and [e.model_dump() for e in a.edges] == \
-        [e.model_dump() for e in b.edges] and a.roles == b.roles
+    alone = resolve("graphs/overlays/adaptive.yaml").spec   # fits: ../hybrid/model11.yaml
+    for other in (b, alone):
+        assert a.nodes == other.nodes and a.roles == other.roles
+        assert [e.model_dump() for e in a.edges] == [e.model_dump() for e in other.edges]
     bad = tmp_path / "bad.yaml"
     bad.write_text("description: x\noverlays: [../graphs/overlays/adaptive.yaml]\n")
     assert main(["validate", str(bad)]) == 2

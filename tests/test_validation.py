@@ -42,9 +42,8 @@ def test_validate_command_exits_nonzero_with_one_line_each(path, capsys):
 
 
 def test_validate_demo_and_controller_graphs_exit_zero(capsys):
-    # overlays are not graphs by themselves: test_overlay/test_postural validate them onto theirs
-    graphs = sorted(str(p) for p in (Path(__file__).parents[1] / "graphs").rglob("*.yaml")
-                    if "overlays" not in p.parts)
+    # overlays included: loaded by themselves they are the graph their 'fits:' names + them
+    graphs = sorted(str(p) for p in (Path(__file__).parents[1] / "graphs").rglob("*.yaml"))
     assert main(["validate", *graphs]) == 0
     assert capsys.readouterr().out.count(": ok") == len(graphs)
 

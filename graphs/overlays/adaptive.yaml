@@ -5,6 +5,7 @@
 # (cpg.adaptive_phase); the predictor learns the four reflex motoneurons per phase bin as the
 # robot walks (cpg.adaptive_predictor), and each blend hands over as the map's confidence
 # grows. graphs/hybrid/adaptive.yaml is model 11 with this overlay.
+fits: ../hybrid/model11.yaml   # loaded by itself: that graph with this overlay
 nodes:
   cpg: null          # the file-driven oscillator and predictor give way (with their edges)
   predictor: null

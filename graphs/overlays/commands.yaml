@@ -4,6 +4,7 @@
 # ramped), mapped onto signals the network already reads. graphs/commanded.yaml and
 # graphs/hybrid/commanded.yaml take it; change the commands from the command line, e.g.
 #   --set speed.times=[0,30] --set speed.values=[0.08,0.14] --set gait.values=[1]
+fits: ../reflex.yaml   # loaded by itself: that graph with this overlay
 maps:
   diagonal: {FL: HR, FR: HL, HL: FR, HR: FL}
 nodes:

@@ -3,6 +3,7 @@
 #   blocks run graphs/reflex.yaml --overlay graphs/overlays/corrective.yaml
 # A foot still unloaded `delay` after reaching its AEP is retracted towards hip_target (to
 # catch the near edge of a hole), the swing drive inhibited meanwhile; load ends it.
+fits: ../reflex.yaml   # loaded by itself: that graph with this overlay
 nodes:
   corrective: {type: reflex.corrective, lanes: legs,
                # delay 0.15 s: on flat ground under 5 % noise + 12 ms delay the load comes up

@@ -2,6 +2,7 @@
 # vestibulospinal reflex, for the reflex controller and every graph built on it:
 #   blocks run graphs/reflex.yaml --overlay graphs/overlays/tonic.yaml
 # In stance, body roll flexes the uphill knees and extends the downhill ones.
+fits: ../reflex.yaml   # loaded by itself: that graph with this overlay
 nodes:
   tonic: {type: reflex.tonic, lanes: legs,
           # rate 1000 (eq. 5.8's 100 for pitch is far below the touchdown motoneuron's 300
