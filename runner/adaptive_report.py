@@ -10,7 +10,6 @@ several times.
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from pathlib import Path
 
@@ -20,6 +19,7 @@ from blocks.atomic import write_text
 from blocks.disturb import delay_schedule, noise_schedule
 from oncilla_blocks.analysis import LEGS, sliding_stance_sd
 
+from .chapter72 import _cells, _mean
 from .run import RunOptions, execute
 from .study import load_study
 from .sweep import read_table, sweep
@@ -46,21 +46,8 @@ def run_all(out: Path, workers: int | None = None, resume: bool = True) -> Path:
     return report(out)
 
 
-def _mean(rows: list[dict], key: str) -> float:
-    vals = [float(r[key]) for r in rows if isinstance(r.get(key), int | float)
-            and math.isfinite(r[key])]
-    return float(np.mean(vals)) if vals else float("nan")
-
-
-def _by(rows: list[dict], *keys: str) -> dict[tuple, list[dict]]:
-    out: dict[tuple, list[dict]] = defaultdict(list)
-    for r in rows:
-        out[tuple(r[k] for k in keys)].append(r)
-    return out
-
-
 def conditions_table(rows: list[dict]) -> list[str]:
-    cells = _by(rows, "graph", "condition")
+    cells = _cells(rows, "graph", "condition")
     lines = ["| condition | reflex sd(T_st) | static | adaptive | adaptive / reflex | "
              "adaptive / static | speed: adaptive vs reflex | falls (r/s/a) |",
              "|---|---|---|---|---|---|---|---|"]
@@ -111,7 +98,7 @@ def switch_table(rows: list[dict], curves: dict) -> list[str]:
     lines = ["| switch at 30 s | falls (r/s/a) | reflex sd, settled | adaptive sd, settled | "
              "adaptive / reflex | adaptive at most 0.6x the reflex from |",
              "|---|---|---|---|---|---|"]
-    cells = _by(rows, "graph", "condition")
+    cells = _cells(rows, "graph", "condition")
     switches = _switch_times()
     for cond in sorted({r["condition"] for r in rows}):
         t_switch = switches[cond]
