@@ -15,11 +15,13 @@ import importlib.util
 import math
 import os
 import sys
+import textwrap
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .kernel import inline
+from .errors import GraphError, Problem
+from .kernel import inline_located, kernel_file
 from .plan import Arg, Plan, Ref, structure_key
 
 try:  # numba is optional: the generated source is plain Python either way
@@ -69,12 +71,29 @@ class _Names:
         return f"r{base}"
 
 
+@dataclass(frozen=True)
+class KernelSite:
+    """Where a line of the generated step came from: a node's kernel, at its source line."""
+
+    node: str
+    type_name: str
+    kernel: str      # qualified name, e.g. 'Lowpass.update'
+    file: str
+    line: int | None
+
+
 def generate_source(plan: Plan) -> str:
+    return _generate(plan)[0]
+
+
+def _generate(plan: Plan) -> tuple[str, dict[int, KernelSite]]:
+    """The step's source and, for each line a kernel produced, its KernelSite."""
     names = _Names(plan)
     dt = plan.graph.dt
     buf_args = "".join(f", B{b}o, B{b}i" for b in range(len(plan.boundary)))
     lines = [f"def step(n, t, S, P, W, wrow, REC, rrow{buf_args}):"]
     body: list[str] = []
+    sites: dict[int, KernelSite] = {}     # index in body -> the kernel it came from
     emitted_inputs: set[str] = set()
 
     def input_expr(arg: Arg) -> str:
@@ -96,7 +115,7 @@ def generate_source(plan: Plan) -> str:
         return {"state": f"S[{arg.index}]", "param": f"P[{arg.index}]", "dt": _literal(dt),
                 "t": "t", "randn": f"W[wrow, {arg.index}]"}[arg.kind]
 
-    def call_lines(call, targets: list[str]) -> list[str]:
+    def call_lines(call, targets: list[str]) -> None:
         args = {k: render(k, a, call.node, call.lane) for k, a in call.args.items()
                 if a.kind not in ("table", "state_table")}
         tables = {k: a.index for k, a in call.args.items() if a.kind == "table"}
@@ -104,19 +123,24 @@ def generate_source(plan: Plan) -> str:
         fn = plan.kernel(call)
         prefix = names.prefix(call.which, call.node, call.lane)
         # an update with table states only still returns a value: it is discarded
-        return inline(fn, args, targets or [f"{prefix}ret"], prefix, tables, state_tables,
-                      writable=call.which == "update")
+        located = inline_located(fn, args, targets or [f"{prefix}ret"], prefix, tables,
+                                 state_tables, writable=call.which == "update")
+        type_name = plan.graph.nodes[call.node].cls.type_name
+        for text, line in located:
+            sites[len(body)] = KernelSite(call.node, type_name, fn.__qualname__,
+                                          kernel_file(fn), line)
+            body.append(text)
 
     for b, idx, ref in plan.boundary_reads:
         body.append(f"{names.signal(ref)} = B{b}o[{idx}]")
     for base, steps, _lane, _src in plan.rings:
         body.append(f"{names.ring(base)} = S[{base} + n % {steps}]")
     for call in plan.outputs:
-        body += call_lines(call, [names.signal(ref) for ref in call.targets])
+        call_lines(call, [names.signal(ref) for ref in call.targets])
     writes = []
     for call in plan.updates:
         targets = [names.state(call.node, k, call.lane) for k in range(len(call.targets))]
-        body += call_lines(call, targets)
+        call_lines(call, targets)
         writes += [f"S[{slot}] = {tgt}" for slot, tgt in zip(call.targets, targets, strict=True)]
     body += writes
     for b, idx, arg in plan.boundary_writes:
@@ -126,8 +150,17 @@ def generate_source(plan: Plan) -> str:
     for ref, col in plan.record_col.items():
         body.append(f"REC[rrow, {col}] = {names.signal(ref)}")
     body.append("return 0")
-    lines += ["    " + line for line in body]
-    return "import math\n\n\n" + "\n".join(lines) + "\n"
+    head = "import math\n\n\n" + "\n".join(lines) + "\n"
+    where: dict[int, KernelSite] = {}
+    number = head.count("\n") + 1            # the file's line of the next statement
+    for i, text in enumerate(body):
+        # every line of a statement is indented: an inlined 'if' block spans several
+        lines.append(textwrap.indent(text, "    "))
+        height = text.count("\n") + 1
+        if i in sites:
+            where.update(dict.fromkeys(range(number, number + height), sites[i]))
+        number += height
+    return "import math\n\n\n" + "\n".join(lines) + "\n", where
 
 
 def cache_dir() -> Path:
@@ -162,9 +195,12 @@ class Compiled:
     source: str
     backend: str            # 'numba' or 'python'
     digest: str             # the structure key (plan.structure_key): one compilation each
+    sites: dict[int, KernelSite]   # line of the generated file -> the kernel it inlines
+    path: str = ""          # the generated file
 
 
 _LOADED: dict[tuple[str, bool], Compiled] = {}
+_BY_DISPATCHER: dict[int, Compiled] = {}   # id(step) -> its Compiled, for warm()'s errors
 
 
 def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
@@ -173,16 +209,37 @@ def compile_step(plan: Plan, use_numba: bool = True) -> Compiled:
     structure = structure_key(plan)
     if (structure, use_numba) in _LOADED:
         return _LOADED[(structure, use_numba)]
-    source = generate_source(plan)
+    source, sites = _generate(plan)
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
     module = _cached_module(f"step_{digest}", source)
     if use_numba:
         compiled = Compiled(numba.njit(cache=True, error_model="numpy")(module.step), source,
-                            "numba", structure)
+                            "numba", structure, sites, module.__file__)
     else:
-        compiled = Compiled(module.step, source, "python", structure)
+        compiled = Compiled(module.step, source, "python", structure, sites, module.__file__)
     _LOADED[(structure, use_numba)] = compiled
+    _BY_DISPATCHER[id(compiled.step)] = compiled
     return compiled
+
+
+def kernel_compile_error(compiled: Compiled, exc: Exception) -> GraphError | None:
+    """numba's refusal of the fused step as one located line at the kernel it inlined
+    (block type, kernel, its file and line, numba's reason); None if no kernel is to blame."""
+    loc = getattr(exc, "loc", None)
+    if loc is None or os.path.abspath(str(loc.filename)) != os.path.abspath(compiled.path):
+        return None
+    site = compiled.sites.get(loc.line)
+    if site is None:
+        return None
+    text = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    # numba's first line names its pipeline stage; the next says what failed, and a
+    # '>>> f(types)' line the signature it could not match
+    reason = " ".join(ln for ln in text[1:3] if not ln.startswith("-")) or text[0]
+    reason = reason.replace(">>> ", "")
+    return GraphError([Problem(site.file, site.line,
+                               f"block type '{site.type_name}': kernel {site.kernel} (node "
+                               f"'{site.node}') passed the kernel checks but numba cannot "
+                               f"compile it: {reason}")])
 
 
 def warm(dispatcher, *args) -> tuple[str, float]:
@@ -198,7 +255,14 @@ def warm(dispatcher, *args) -> tuple[str, float]:
         return "memory", 0.0
     start = time.perf_counter()
     hits = sum(dispatcher.stats.cache_hits.values())
-    dispatcher.compile(sig)
+    try:
+        dispatcher.compile(sig)
+    except numba.core.errors.NumbaError as exc:
+        compiled = _BY_DISPATCHER.get(id(dispatcher))
+        error = kernel_compile_error(compiled, exc) if compiled is not None else None
+        if error is None:
+            raise
+        raise error from None
     seconds = time.perf_counter() - start
     return ("hit" if sum(dispatcher.stats.cache_hits.values()) > hits else "miss"), seconds
 

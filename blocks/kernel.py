@@ -20,6 +20,15 @@ from functools import cache
 
 ALLOWED_GLOBALS = {"math", "min", "max", "abs", "float", "int"}
 ALLOWED_CALLS = {"min", "max", "abs", "float", "int"}
+# the math.* numba compiles on float arguments (probed on numba 0.68; left out: exp2 and
+# nextafter, which older numba may lack, frexp (a tuple), gcd (integers only), and fsum,
+# isclose, comb, fmod, cbrt, ... which numba refuses)
+NUMBA_MATH = frozenset({
+    "acos", "acosh", "asin", "asinh", "atan", "atan2", "atanh", "ceil", "copysign", "cos",
+    "cosh", "degrees", "erf", "erfc", "exp", "expm1", "fabs", "floor", "gamma", "hypot",
+    "isfinite", "isinf", "isnan", "ldexp", "lgamma", "log", "log10", "log1p", "log2", "pow",
+    "radians", "sin", "sinh", "sqrt", "tan", "tanh", "trunc", "e", "inf", "nan", "pi", "tau"})
+_BOOL_MATH = frozenset({"isfinite", "isinf", "isnan"})
 ALLOWED_WHAT = ("plain arithmetic, comparisons, 'x if c else y', assignments, 'if' blocks, "
                 "math.*, min, max, abs, float, int, numeric module constants and indexing of "
                 "table parameters, ending in one 'return'")
@@ -43,6 +52,11 @@ def _origin(fn) -> tuple[str, int]:
         return inspect.getsourcefile(fn) or "", inspect.getsourcelines(fn)[1]
     except (OSError, TypeError):
         return "", 0
+
+
+def kernel_file(fn) -> str:
+    """The file a kernel is defined in ('' when Python cannot tell)."""
+    return _origin(fn)[0]
 
 
 class _Source:
@@ -94,11 +108,75 @@ def parse_kernel(fn) -> ast.FunctionDef:
     return func
 
 
+def _is_bool(node: ast.expr, bool_locals: set[str]) -> bool:
+    """Whether ``node`` is a truth value (a comparison, not, math.isnan, ...), statically."""
+    if isinstance(node, ast.Compare) or (isinstance(node, ast.UnaryOp)
+                                         and isinstance(node.op, ast.Not)):
+        return True
+    if isinstance(node, ast.Constant):
+        return isinstance(node.value, bool)
+    if isinstance(node, ast.Name):
+        return node.id in bool_locals
+    if isinstance(node, ast.BoolOp):
+        return all(_is_bool(v, bool_locals) for v in node.values)
+    if isinstance(node, ast.IfExp):
+        return _is_bool(node.body, bool_locals) and _is_bool(node.orelse, bool_locals)
+    return (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and isinstance(node.func.value, ast.Name) and node.func.value.id == "math"
+            and node.func.attr in _BOOL_MATH)
+
+
+def _bool_locals(body: list[ast.stmt]) -> set[str]:
+    """The locals every assignment of which is a truth value (``c = a >= b``)."""
+    values: dict[str, list[ast.expr | None]] = {}
+    for stmt in body:
+        for sub in ast.walk(stmt):
+            if isinstance(sub, ast.Assign):
+                for target in sub.targets:
+                    if isinstance(target, ast.Name):
+                        values.setdefault(target.id, []).append(sub.value)
+            elif isinstance(sub, ast.AugAssign | ast.AnnAssign) and \
+                    isinstance(sub.target, ast.Name):
+                # x += ... is arithmetic: never a truth value
+                value = sub.value if isinstance(sub, ast.AnnAssign) else None
+                values.setdefault(sub.target.id, []).append(value)
+    found: set[str] = set()
+    while True:   # a local assigned from another truth-valued local: until nothing changes
+        more = {name for name, vals in values.items()
+                if all(v is not None and _is_bool(v, found) for v in vals)}
+        if more <= found:
+            return found
+        found |= more
+
+
 class _Rename(ast.NodeTransformer):
     def __init__(self, args: dict[str, ast.expr], tables: dict[str, tuple[str, int, bool]],
-                 local_names: set[str], prefix: str, src: _Source, module_globals: dict):
+                 local_names: set[str], prefix: str, src: _Source, module_globals: dict,
+                 bool_locals: set[str] = frozenset()):
         self.args, self.tables, self.local_names = args, tables, local_names
         self.prefix, self.src, self.module_globals = prefix, src, module_globals
+        self.bool_locals = bool_locals
+
+    def visit_Constant(self, node: ast.Constant):
+        if not isinstance(node.value, int | float):   # bool is an int
+            raise self.src.error(node, f"uses the constant {node.value!r}; kernels compute "
+                                       "with real numbers only")
+        return node
+
+    def visit_BinOp(self, node: ast.BinOp):
+        if _is_bool(node.left, self.bool_locals) and _is_bool(node.right, self.bool_locals):
+            # numpy (the interpreted mode) and numba disagree: True + True is True or 2
+            raise self.src.error(node, f"computes '{ast.unparse(node)}' on two truth values, "
+                                       "which numba and the interpreted mode evaluate "
+                                       "differently; write (1.0 if c else 0.0) for each")
+        return self.generic_visit(node)
+
+    def visit_UnaryOp(self, node: ast.UnaryOp):
+        if not isinstance(node.op, ast.Not) and _is_bool(node.operand, self.bool_locals):
+            raise self.src.error(node, f"negates the truth value '{ast.unparse(node.operand)}'"
+                                       " with arithmetic, which numba and numpy evaluate "
+                                       "differently; write 'not c' or (1.0 if c else 0.0)")
+        return self.generic_visit(node)
 
     def visit_Subscript(self, node: ast.Subscript):
         if isinstance(node.value, ast.Name) and node.value.id in self.tables:
@@ -116,12 +194,17 @@ class _Rename(ast.NodeTransformer):
         func = node.func
         is_math = (isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name)
                    and func.value.id == "math")
+        if is_math and func.attr not in NUMBA_MATH and not node.keywords:
+            import math
+
+            why = ("which numba cannot compile" if hasattr(math, func.attr)
+                   else "which math does not have")
+            raise self.src.error(node, f"calls 'math.{func.attr}', {why}; allowed: "
+                                       f"math.{', math.'.join(sorted(NUMBA_MATH))}")
         if node.keywords or not (is_math or (isinstance(func, ast.Name)
                                              and func.id in ALLOWED_CALLS)):
             name = ast.unparse(func)
-            import math
-
-            if isinstance(func, ast.Attribute) and hasattr(math, func.attr):
+            if isinstance(func, ast.Attribute) and func.attr in NUMBA_MATH:
                 hint = f"use math.{func.attr}"
             elif isinstance(func, ast.Attribute):
                 hint = "write it with math.*, min, max and arithmetic"
@@ -130,8 +213,36 @@ class _Rename(ast.NodeTransformer):
             raise self.src.error(node, f"calls '{name}', which kernels cannot (only math.*, "
                                        f"{', '.join(sorted(ALLOWED_CALLS))}, positional "
                                        f"arguments); {hint}")
+        self._check_arity(node, func.attr if is_math else func.id)
+        if (isinstance(func, ast.Name) and func.id == "float" and len(node.args) == 1
+                and _is_bool(node.args[0], self.bool_locals)):
+            # numba has no float(bool): the same number, written as numba takes it
+            return ast.copy_location(ast.IfExp(self.visit(node.args[0]), ast.Constant(1.0),
+                                               ast.Constant(0.0)), node)
         node.args = [self.visit(a) for a in node.args]
         return node
+
+    def _check_arity(self, node: ast.Call, name: str) -> None:
+        """Too few or too many arguments: numba fails deep in its typing (a traceback)."""
+        import math
+
+        n = len(node.args)
+        if name in ("min", "max"):
+            # max(x) of one number: numba returns x, Python refuses (not iterable)
+            ok, want = n >= 2, "at least 2 arguments"
+        elif name in ("abs", "float", "int"):
+            ok, want = n == 1, "1 argument"
+        else:
+            try:
+                inspect.signature(getattr(math, name)).bind(*range(n))
+                return
+            except ValueError:   # no signature to check against
+                return
+            except TypeError as exc:
+                ok, want = False, str(exc)
+        if not ok:
+            shown = f"math.{name}" if name not in ALLOWED_CALLS else name
+            raise self.src.error(node, f"calls '{shown}' with {n} argument(s) ({want})")
 
     def visit_Attribute(self, node: ast.Attribute):
         if isinstance(node.value, ast.Name) and node.value.id == "math":
@@ -139,6 +250,10 @@ class _Rename(ast.NodeTransformer):
 
             if not hasattr(math, node.attr):
                 raise self.src.error(node, f"math has no '{node.attr}'")
+            if node.attr not in NUMBA_MATH:
+                raise self.src.error(node, f"uses 'math.{node.attr}', which numba cannot "
+                                           f"compile; allowed: math."
+                                           f"{', math.'.join(sorted(NUMBA_MATH))}")
             return node
         raise self.src.error(node, f"uses '{ast.unparse(node)}': kernels read math.* only")
 
@@ -170,6 +285,16 @@ def inline(fn, args: dict[str, str], targets: list[str], prefix: str,
     ``state_tables`` a table state to its first slot in ``S``; ``writable``: the kernel may
     assign to its table states (the update kernel).
     """
+    return [text for text, _line in inline_located(fn, args, targets, prefix, tables,
+                                                   state_tables, writable)]
+
+
+def inline_located(fn, args: dict[str, str], targets: list[str], prefix: str,
+                   tables: dict[str, int] | None = None,
+                   state_tables: dict[str, int] | None = None,
+                   writable: bool = False) -> list[tuple[str, int | None]]:
+    """``inline``'s statements, each with the kernel's source line it came from (an 'if'
+    block is one statement of several lines)."""
     func = parse_kernel(fn)
     src = _Source(fn)
     arg_exprs = {name: ast.parse(expr, mode="eval").body for name, expr in args.items()}
@@ -177,19 +302,26 @@ def inline(fn, args: dict[str, str], targets: list[str], prefix: str,
                    if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
     all_tables = {k: ("P", b, False) for k, b in (tables or {}).items()}
     all_tables.update({k: ("S", b, writable) for k, b in (state_tables or {}).items()})
-    renamer = _Rename(arg_exprs, all_tables, local_names, prefix, src, fn.__globals__)
-    lines = [ast.unparse(renamer.visit(copy.deepcopy(stmt))) for stmt in func.body[:-1]]
+    renamer = _Rename(arg_exprs, all_tables, local_names, prefix, src, fn.__globals__,
+                      _bool_locals(func.body))
+
+    def line(node) -> int | None:
+        return src.first + node.lineno - 1 if src.first else None
+
+    lines = [(ast.unparse(renamer.visit(copy.deepcopy(stmt))), line(stmt))
+             for stmt in func.body[:-1]]
     ret = func.body[-1]
     value = renamer.visit(copy.deepcopy(ret.value))
     if len(targets) > 1:
         if not isinstance(value, ast.Tuple) or len(value.elts) != len(targets):
             got = len(value.elts) if isinstance(value, ast.Tuple) else 1
             raise src.error(ret, f"returns {got} value(s), expected {len(targets)} as a tuple")
-        lines += [f"{t} = {ast.unparse(v)}" for t, v in zip(targets, value.elts, strict=True)]
+        lines += [(f"{t} = {ast.unparse(v)}", line(ret))
+                  for t, v in zip(targets, value.elts, strict=True)]
     else:
         if isinstance(value, ast.Tuple):
             raise src.error(ret, f"returns {len(value.elts)} values, expected 1")
-        lines.append(f"{targets[0]} = {ast.unparse(value)}")
+        lines.append((f"{targets[0]} = {ast.unparse(value)}", line(ret)))
     return lines
 
 
