@@ -114,32 +114,57 @@ def _candidate_jobs(study: Study, template: Job, values: dict[str, float]) -> li
 
 
 def best_graph_text(study: Study, values: dict[str, float], score: float, out: Path) -> str:
-    """A graph file extending the optimised graph with the best values (its score noted)."""
-    from blocks.loader import _find_edge, resolve
+    """A graph file that is the best candidate: the optimised graph with the overlays its
+    jobs took (the study's, the graph entry's) and every --set they ran with (the
+    condition's, the values found, at full precision), its score and the run options of its
+    condition noted. ``blocks run`` of it with those options is the candidate's run."""
+    import os
+
+    from blocks.loader import _find_edge
+    from blocks.yamlsafe import load_value
 
     opt = study.spec.optimize
-    gpath = study.graphs[opt.graph]
-    res = resolve(gpath)
+    template = _template(study)
+    job = _candidate_jobs(study, template, values)[0]
+    res = study.resolve(opt.graph)     # with the overlays: their nodes can be optimised too
     data: dict[str, Any] = {}
-    for key, value in values.items():
+    edges: dict[str, dict[str, Any]] = {}
+    for item in job.sets:             # in order: a later --set of a key wins, as it did
+        key, _, text = item.partition("=")
         head, _, tail = key.partition(".")
-        value = round(float(value), 6)
+        value = load_value(text)
+        if isinstance(value, str) and value.startswith("./"):
+            # './x' in a --set is the working folder's; in a graph file, the file's folder
+            value = str(Path(value).resolve())
         if not tail:
             data.setdefault("constants", {})[head] = value
         elif head in res.spec.nodes:
             data.setdefault("nodes", {}).setdefault(head, {"params": {}})["params"][tail] = value
         else:
             edge = res.spec.edges[_find_edge(res.spec.edges, head)]
-            data.setdefault("edges", []).append({"from": edge.from_, "to": edge.to,
-                                                 "name": head, tail: value})
-    import os
-
-    rel = os.path.relpath(gpath, out.resolve())
+            edges.setdefault(head, {"from": edge.from_, "to": edge.to, "name": head})[tail] = value
+    if edges:
+        data["edges"] = list(edges.values())
+    here = out.resolve()
+    overlays = [os.path.relpath(o, here) for o in job.overlays]
+    flags = [f"--duration {_yaml_value(job.duration)}"]
+    if job.noise not in (0, 0.0, "0"):
+        flags.append(f"--noise {job.noise}")
+    if job.sensor_delay not in ("0", ""):
+        flags.append(f"--sensor-delay {job.sensor_delay}")
+    if job.terrain:
+        flags.append(f"--terrain {job.terrain}")
+    flags += [f"--push {p}" for p in job.pushes]
+    window = (f", then blocks analyze RUN --window {job.window[0]:g}:{job.window[1]:g}"
+              if job.window else "")
     head = (f"# CMA-ES best of `blocks optimize {study.file}`: score {score:.6g}\n"
-            f"# objective (minimised): {opt.objective}; seeds {opt.seeds}\n")
-    return head + yaml.safe_dump({"extends": rel, "description":
-                                  f"{opt.graph} optimised by CMA-ES (score {score:.6g})",
-                                  **data}, sort_keys=False)
+            f"# objective (minimised): {opt.objective}; seeds {opt.seeds}; condition "
+            f"'{template.condition}': blocks run best.yaml {' '.join(flags)} --seed SEED"
+            f"{window}\n")
+    return head + yaml.safe_dump({"extends": os.path.relpath(job.graph, here),
+                                  **({"overlays": overlays} if overlays else {}),
+                                  "description": f"{opt.graph} optimised by CMA-ES (score "
+                                                 f"{score:.6g})", **data}, sort_keys=False)
 
 
 def optimize(study_path: str, out: str | None = None, workers: int | None = None,

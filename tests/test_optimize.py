@@ -1,0 +1,87 @@
+"""`blocks optimize`'s best.yaml is the best candidate: run as its header says, it gives the
+candidate's metric exactly (overlays, condition sets and full-precision values included)."""
+
+from __future__ import annotations
+
+import json
+import shlex
+import textwrap
+from pathlib import Path
+
+from runner.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _study(tmp_path: Path) -> Path:
+    # overlays that change parameters only: the same structure, one compilation for all runs
+    (tmp_path / "ov_hip.yaml").write_text("nodes:\n  hip: {params: {alpha: 60}}\n")
+    (tmp_path / "ov_dc.yaml").write_text("nodes:\n  mu_dc: {params: {threshold: 12.0}}\n")
+    path = tmp_path / "study.yaml"
+    path.write_text(textwrap.dedent(f"""\
+        graphs: {{reflex: {{file: {ROOT}/graphs/reflex.yaml, overlays: [ov_dc.yaml]}}}}
+        overlays: [ov_hip.yaml]
+        duration: 2.0
+        conditions:
+          slow: {{sets: ["hip.gamma=250"]}}
+        optimize:
+          graph: reflex
+          params:
+            - {{key: b_angle, lo: 2.5, hi: 3.5}}
+            - {{key: mu_load.threshold, lo: 6.0, hi: 10.0}}
+          objective: -speed_mps
+          seeds: [0]
+          popsize: 2
+          generations: 1
+        """))
+    return path
+
+
+def _speed(tmp_path: Path, argv: list[str], name: str) -> float:
+    out = tmp_path / name
+    assert main([*argv, "--no-report", "--out", str(out)]) == 0
+    return json.loads((out / "metrics.json").read_text())["speed_mps"]
+
+
+def test_best_yaml_reproduces_the_best_candidate(tmp_path, capsys):
+    from runner.optimize import optimize
+
+    best = optimize(str(_study(tmp_path)), out=str(tmp_path / "opt"), workers=1,
+                    progress=False)
+    best_file = tmp_path / "opt" / "best.yaml"
+    text = best_file.read_text()
+    # the header says how the candidate ran: its condition's options, duration and seed
+    command = text.splitlines()[1].split(": blocks run ", 1)[1]
+    assert command.startswith("best.yaml --duration 2.0")
+    argv = ["run", *shlex.split(command.replace("best.yaml", str(best_file))
+                                .replace("SEED", "0"))]
+    # the objective is -speed_mps, so the candidate's score is its mean speed, negated
+    assert _speed(tmp_path, argv, "best") == -best["score"]
+    # and the overlays matter: the same values without them walk otherwise
+    bare = tmp_path / "opt" / "bare.yaml"     # beside best.yaml: the same extends
+    bare.write_text("\n".join(line for line in text.splitlines()
+                              if not line.startswith(("overlays:", "- ../"))) + "\n")
+    assert "ov_hip" not in bare.read_text()
+    assert _speed(tmp_path, [a if a != str(best_file) else str(bare) for a in argv],
+                  "bare") != -best["score"]
+
+
+def test_best_yaml_notes_the_conditions_run_options(tmp_path):
+    """Noise, delay, terrain and pushes are run options, not graph content: the header
+    gives them (no run needed to check)."""
+    from runner.optimize import best_graph_text
+    from runner.study import load_study
+
+    path = _study(tmp_path)
+    path.write_text(path.read_text().replace(
+        'slow: {sets: ["hip.gamma=250"]}',
+        'hard: {noise: 0.05, sensor_delay: 12ms, terrain: bars, pushes: ["1:20:left:0.1"], '
+        'sets: ["hip.gamma=250"]}'))
+    study = load_study(str(path))
+    text = best_graph_text(study, {"b_angle": 3.0123456789012, "mu_load.threshold": 7.5},
+                           -0.1, tmp_path / "opt")
+    command = text.splitlines()[1]
+    for flag in ("--duration 2.0", "--noise 0.05", "--sensor-delay 12ms", "--terrain bars",
+                 "--push 1:20:left:0.1", "--seed SEED"):
+        assert flag in command, command
+    assert "b_angle: 3.0123456789012" in text      # not rounded: the candidate's own value
