@@ -7,10 +7,14 @@ the reflex network already reads: gains on the hip's stance and swing rates (joi
 ``stance_gain``, ``swing_gain``), a gain on the CPGs' intrinsic rate (cpg.phase
 ``omega_gain``) and the gains of the coordination pathways (the load pathway into liftoff,
 diagonal and ipsilateral liftoff couplings). Edge weights stay constants; every online
-change travels as a signal.
+change travels as a signal. The speed loop is closed on what the robot senses: leg odometry
+from the hip, knee and pitch sensors of the loaded legs (command.leg_odometry) corrects the
+speed command by a slow integral (command.speed_feedback).
 """
 
 from __future__ import annotations
+
+import math
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -18,6 +22,7 @@ from blocks import Block, Port, register
 
 SPEED = Port(unit="m/s", range=(0.0, 0.3), doc="commanded forward speed")
 GAIN = Port(unit="1", range=(0.0, 2.0))
+DEG = math.pi / 180.0
 
 
 class _P(BaseModel):
@@ -159,3 +164,112 @@ class GatedUnloading(Block):
     @staticmethod
     def output(pep, load, gain):
         return pep * (1.0 - gain * load)
+
+
+@register
+class LegOdometry(Block):
+    """Leg odometry of one leg (beyond the thesis): the trunk's forward speed as a loaded
+    foot sees it, v = -d/dt [l sin(theta + p) + r (theta - phi / 2 + p)], and its weight
+    w = lambda^n.
+
+    theta is the leg-axis angle (hip sensor), phi the knee flexion, p the trunk pitch, all
+    low-passed with ``tau`` (tau y' = u - y, exact step) before the difference, since 5 %
+    sensor noise differenced at 1 kHz swamps the sweep; l = 2 a cos(phi / 2) is the
+    hip-to-foot length of a pantograph of two segments a, and r (theta - phi / 2 + p) the
+    roll of the foot sphere (radius r) on the ground with the shank's world angle. lambda is
+    mu_Load low-passed with ``tau_load``, raised to the power n, so a leg counts only once it
+    has carried the load for a while: touchdown and liftoff, where the foot still moves, are
+    left out. The difference is taken between successive filtered samples (the state holds
+    the last one), so the output reads only states and the block has no feedthrough.
+    """
+
+    type_name = "command.leg_odometry"
+    kind = "sensor"
+
+    class Params(_P):
+        # oncilla_blocks/models/oncilla/oncilla.xml: thigh and shank 0.10 m to the foot
+        # sphere's centre, sphere radius 0.015 m (tests/test_commands.py reads them there)
+        segment: float = Field(0.1, gt=0.0, le=1.0, description="pantograph segment a [m]")
+        radius: float = Field(0.015, ge=0.0, le=0.1, description="foot sphere radius [m]")
+        # seed 0, 0.06-0.16 m/s, t = 10-30 s: 10 ms, 30 ms and n = 8 read 0.999-1.014 of
+        # the true speed clean and under noise + delay; with the raw mu_Load as the weight
+        # 0.96-0.98 clean and 0.87-0.93 under noise + delay (docs/RESULTS.md)
+        tau: float = Field(0.01, gt=0.0, le=1.0, description="angle low-pass [s]")
+        tau_load: float = Field(0.03, gt=0.0, le=1.0, description="load low-pass [s]")
+        power: float = Field(8.0, ge=1.0, le=32.0, description="n, the weight's power")
+        theta0: float = Field(0.0, ge=-90.0, le=90.0, description="start leg-axis angle [deg]")
+        knee0: float = Field(65.0, ge=0.0, le=180.0, description="start knee flexion [deg]")
+
+    inputs = {"hip": Port(unit="deg", range=(-20.0, 20.0), doc="leg-axis angle, + forward"),
+              "knee": Port(unit="deg", range=(60.0, 100.0), doc="knee flexion"),
+              "pitch": Port(unit="deg", range=(-10.0, 10.0), doc="trunk pitch, + nose up"),
+              "load": Port(unit="1", range=(0.0, 1.0), doc="mu_Load")}
+    outputs = {"v": Port(unit="m/s", range=(-1.0, 1.0), doc="w times the speed this leg sees"),
+               "w": Port(unit="1", range=(0.0, 1.0), doc="the leg's weight")}
+    state = {"th": "theta0", "ph": "knee0", "p": 0.0, "q_prev": 0.0, "lam": 0.0}
+
+    @staticmethod
+    def output(th, ph, p, q_prev, lam, segment, radius, power, dt):
+        q = (2.0 * segment * math.cos(0.5 * ph * DEG) * math.sin((th + p) * DEG)
+             + radius * (th - 0.5 * ph + p) * DEG)
+        w = lam ** power
+        return w * (q_prev - q) / dt, w
+
+    @staticmethod
+    def update(th, ph, p, q_prev, lam, hip, knee, pitch, load, segment, radius, tau,
+               tau_load, dt):
+        q = (2.0 * segment * math.cos(0.5 * ph * DEG) * math.sin((th + p) * DEG)
+             + radius * (th - 0.5 * ph + p) * DEG)
+        a = math.exp(-dt / tau)
+        b = math.exp(-dt / tau_load)
+        return (hip + (th - hip) * a, knee + (ph - knee) * a, pitch + (p - pitch) * a, q,
+                load + (lam - load) * b)
+
+
+@register
+class SpeedFeedback(Block):
+    """Speed command v_c -> the command the speed map receives, k v_c, with k a slow
+    integral of the odometry's error (beyond the thesis):
+
+    estimate: v_hat' = m (V / max(W, w_min) - v_hat) / tau, m = min(1, W) (exact step), V
+    and W the sums of the legs' w v and w (command.leg_odometry), so with no leg loaded
+    the estimate holds; correction: k' = rate (1 - v_hat / v_c) from t = ``start`` (forward
+    Euler), clipped to [k_min, k_max]. Against a plant whose speed is beta times its command
+    the loop settles at k = 1 / beta; rate 0 is the feed-forward map alone (k = 1).
+    """
+
+    type_name = "command.speed_feedback"
+    kind = "math"
+
+    class Params(_P):
+        tau: float = Field(0.5, gt=0.0, le=10.0, description="estimate's time constant [s]")
+        # the speed map is right within ~9 %: 1 / rate = 3 s removes the bias within the
+        # first 10 s and keeps the estimate's 2 s jitter (1-2 %) out of the command
+        rate: float = Field(0.33, ge=0.0, le=10.0, description="integral gain [1/s]")
+        # the first steps of the start-up are not a gait yet
+        start: float = Field(4.0, ge=0.0, description="time the correction starts [s]")
+        k_min: float = Field(0.7, gt=0.0, le=1.0, description="lowest correction")
+        k_max: float = Field(1.3, ge=1.0, le=2.0, description="highest correction")
+        w_min: float = Field(0.05, gt=0.0, le=1.0, description="floor of the weights' sum")
+        v0: float = Field(0.0, ge=0.0, le=1.0, description="start estimate [m/s]")
+
+    inputs = {"speed": SPEED,
+              "v": Port(unit="m/s", range=(-2.0, 2.0), summing=True,
+                        doc="sum of the legs' weighted speeds"),
+              "w": Port(unit="1", range=(0.0, 4.0), summing=True,
+                        doc="sum of the legs' weights")}
+    outputs = {"command": SPEED, "estimate": Port(unit="m/s", range=(0.0, 0.3),
+                                                  doc="odometry speed"),
+               "gain": GAIN}
+    state = {"vh": "v0", "k": 1.0}
+
+    @staticmethod
+    def output(speed, vh, k):
+        return k * speed, vh, k
+
+    @staticmethod
+    def update(vh, k, v, w, speed, tau, rate, start, k_min, k_max, w_min, t, dt):
+        r = v / max(w, w_min)
+        vh_next = r + (vh - r) * math.exp(-dt * min(1.0, w) / tau)
+        e = 1.0 - vh / max(speed, 0.01) if t >= start else 0.0
+        return vh_next, min(k_max, max(k_min, k + dt * rate * e))

@@ -3,11 +3,16 @@ optional inputs at their defaults, experiment A unchanged, and the commanded gra
 
 from __future__ import annotations
 
+import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from blocks import Simulator, build
+from blocks.loader import Resolved
+from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
 from helpers import run_block
 from runner.cli import main
 from runner.commands import gait_over, simulate, speed_over
@@ -182,3 +187,122 @@ def test_bad_command_text_is_one_line_exit_2(capsys):
 def test_commanded_graphs_validate():
     for name in ("commanded.yaml", "hybrid/commanded.yaml"):
         assert main(["validate", str(ROOT / "graphs" / name)]) == 0
+
+
+# --- the speed loop: leg odometry and the integral correction (beyond the thesis) ---
+
+def _graph(nodes: dict, edges: list[tuple[str, str]], record: list[str], mode: str,
+           seconds: float) -> dict:
+    spec = GraphSpec(dt=1e-3, nodes={k: NodeSpec(**v) for k, v in nodes.items()},
+                     edges=[EdgeSpec(**{"from": a, "to": b}) for a, b in edges])
+    sim = Simulator(build(Resolved(spec=spec, file="<test>")), mode=mode, record=record)
+    sim.reset(0)
+    return sim.run(seconds).traces
+
+
+def _q(th, ph, p=0.0, a=0.1, r=0.015):
+    d = math.pi / 180.0
+    return 2 * a * np.cos(0.5 * ph * d) * np.sin((th + p) * d) + r * (th - 0.5 * ph + p) * d
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_leg_odometry_follows_its_filters_exactly(mode):
+    """Constant inputs: theta_f[n] = u + (theta0 - u) a^n, a = exp(-dt / tau), the same for
+    phi and p; lambda[n] = 1 - b^n; v[n] = w[n] (q[n-1] - q[n]) / dt, w = lambda^n."""
+    p = {"tau": 0.01, "tau_load": 0.03, "power": 8.0, "theta0": 8.0, "knee0": 70.0}
+    out = run_block("command.leg_odometry", p,
+                    {"hip": -4.0, "knee": 80.0, "pitch": 2.0, "load": 1.0}, steps=60, mode=mode)
+    n = np.arange(60)
+    a, b = math.exp(-1e-3 / 0.01), math.exp(-1e-3 / 0.03)
+    q = _q(-4.0 + 12.0 * a ** n, 80.0 - 10.0 * a ** n, 2.0 - 2.0 * a ** n)
+    w = (1.0 - b ** n) ** 8
+    assert out["w"] == pytest.approx(w, rel=1e-12, abs=1e-300)
+    assert out["v"][1:] == pytest.approx(w[1:] * (q[:-1] - q[1:]) / 1e-3, rel=1e-9, abs=1e-15)
+    assert out["v"][0] == 0.0             # no leg is loaded yet, whatever the start
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_leg_odometry_of_a_rolling_pantograph_leg(mode):
+    """A loaded leg sweeping back at omega: the trunk moves at (2 a cos(phi / 2) cos theta
+    + r) omega (no slip; the foot sphere rolls with the shank)."""
+    nodes = {"hip": {"type": "schedule", "params": {"times": [0.0, 1.0],
+                                                     "values": [10.0, -10.0], "ramp": True}},
+             "knee": {"type": "constant", "params": {"value": 75.0}},
+             "zero": {"type": "constant", "params": {"value": 0.0}},
+             "one": {"type": "constant", "params": {"value": 1.0}},
+             "dut": {"type": "command.leg_odometry",
+                     "params": {"theta0": 10.0, "knee0": 75.0}}}
+    edges = [("hip.y", "dut.hip"), ("knee.y", "dut.knee"), ("zero.y", "dut.pitch"),
+             ("one.y", "dut.load")]
+    tr = _graph(nodes, edges, ["dut.*"], mode, 0.8)
+    omega = math.radians(20.0)               # 20 deg/s backwards
+    for n in (400, 700):                     # filters long settled (tau 0.01, 0.03 s)
+        theta = 10.0 - 20.0 * n * 1e-3 + 20.0 * 0.01   # the falling ramp, lagged by tau
+        want = (2 * 0.1 * math.cos(math.radians(37.5)) * math.cos(math.radians(theta))
+                + 0.015) * omega
+        assert tr["dut.v"][n] == pytest.approx(want, rel=1e-4)
+        assert tr["dut.w"][n] == pytest.approx(1.0, abs=1e-4)   # (1 - e^(-n dt / 0.03))^8
+
+
+def test_leg_odometry_geometry_is_the_models():
+    """The block's segment and foot radius are those of the Oncilla model file."""
+    from oncilla_blocks.commands import LegOdometry
+
+    root = ET.parse(ROOT / "oncilla_blocks" / "models" / "oncilla" / "oncilla.xml").getroot()
+    foot = root.find(".//default[@class='foot']/geom")
+    thigh = root.find(".//default[@class='thigh']/geom")
+    shank = root.find(".//body[@name='shank_FL']")
+    p = LegOdometry.Params()
+    assert float(foot.get("size")) == p.radius
+    assert -float(foot.get("pos").split()[2]) == p.segment          # knee to foot centre
+    assert -float(shank.get("pos").split()[2]) == p.segment         # hip to knee
+    assert -float(thigh.get("fromto").split()[5]) == p.segment
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_speed_feedback_integrates_the_odometry_error(mode):
+    """Constant inputs V, W, v_c: v_hat[n] = r (1 - e^(-n dt min(1, W) / tau)), r = V / W;
+    k[n+1] = k[n] + dt rate (1 - v_hat[n] / v_c) from t = start; command = k v_c."""
+    p = {"tau": 0.2, "rate": 0.5, "start": 0.1, "k_min": 0.7, "k_max": 1.3}
+    out = run_block("command.speed_feedback", p, {"speed": 0.1, "v": 0.212, "w": 2.0},
+                    steps=1500, mode=mode)
+    n = np.arange(1500)
+    vh = 0.106 * (1.0 - np.exp(-n * 1e-3 / 0.2))
+    assert out["estimate"] == pytest.approx(vh, rel=1e-9, abs=1e-15)
+    e = np.where(n * 1e-3 >= 0.1, 1.0 - vh / 0.1, 0.0)
+    k = 1.0 + np.concatenate([[0.0], np.cumsum(1e-3 * 0.5 * e)[:-1]])
+    assert out["gain"] == pytest.approx(k, rel=1e-9)
+    assert out["command"] == pytest.approx(0.1 * k, rel=1e-9)
+    # the clip, and rate 0: the feed-forward command exactly
+    hi = run_block("command.speed_feedback", {**p, "k_max": 1.001},
+                   {"speed": 0.1, "v": 0.0, "w": 2.0}, steps=500, mode=mode)
+    assert hi["gain"][-1] == 1.001
+    off = run_block("command.speed_feedback", {**p, "rate": 0.0},
+                    {"speed": 0.1234, "v": 0.3, "w": 2.0}, steps=500, mode=mode)
+    assert np.all(off["command"] == 0.1234)
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("beta", [0.9, 1.07])
+def test_speed_feedback_meets_a_plant_bias(beta, mode):
+    """A plant running beta times its command: the loop settles at k = 1 / beta."""
+    nodes = {"cmd": {"type": "constant", "params": {"value": 0.1}},
+             "w": {"type": "constant", "params": {"value": 2.0}},
+             "fb": {"type": "command.speed_feedback",
+                    "params": {"tau": 0.05, "rate": 2.0, "start": 0.0}},
+             "plant": {"type": "gain", "params": {"k": 2.0 * beta}}}   # V = W beta command
+    edges = [("cmd.y", "fb.speed"), ("w.y", "fb.w"), ("fb.command", "plant.u"),
+             ("plant.y", "fb.v")]
+    tr = _graph(nodes, edges, ["fb.*"], mode, 12.0)
+    assert tr["fb.gain"][-1] == pytest.approx(1.0 / beta, rel=1e-6)
+    assert beta * tr["fb.command"][-1] == pytest.approx(0.1, rel=1e-6)
+
+
+def test_speed_loop_removes_the_noise_bias():
+    """Under noise + delay the feed-forward map ran 6-9 % fast (docs/RESULTS.md); with the
+    odometry loop 0.08 -> 0.14 m/s at 10 s holds the command within 4 %."""
+    run = simulate(COMMANDED, ["speed.times=[0,10]", "speed.values=[0.08,0.14]"], 18.0,
+                   seed=1, noise=0.05, sensor_delay="12ms")
+    assert run.status == "completed"
+    assert speed_over(run, 6, 10) == pytest.approx(0.08, rel=0.04)
+    assert speed_over(run, 13, 18) == pytest.approx(0.14, rel=0.04)

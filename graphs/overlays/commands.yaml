@@ -4,13 +4,23 @@
 # ramped), mapped onto signals the network already reads. graphs/commanded.yaml and
 # graphs/hybrid/commanded.yaml take it; change the commands from the command line, e.g.
 #   --set speed.times=[0,30] --set speed.values=[0.08,0.14] --set gait.values=[1]
+# The speed loop is closed on the robot's own sensors: leg odometry of the loaded legs (hip,
+# knee, pitch) corrects the speed command by a slow integral (--set speed_feedback.rate=0
+# is the feed-forward map alone).
 fits: ../reflex.yaml   # loaded by itself: that graph with this overlay
 maps:
   diagonal: {FL: HR, FR: HL, HL: FR, HR: FL}
+  # one leg into a one-lane node (its lane is "0"): the odometry's sums over the legs
+  from_FL: {"0": FL}
+  from_FR: {"0": FR}
+  from_HL: {"0": HL}
+  from_HR: {"0": HR}
 nodes:
   speed: {type: schedule, params: {times: [0.0], values: [0.1234]}}   # [m/s]
   gait:  {type: schedule, params: {times: [0.0], values: [0.0]}}      # 0 trot, 1 walk, 2 pace
   speed_gains: {type: command.speed_gains}
+  odometry: {type: command.leg_odometry, lanes: legs, params: {theta0: $hip0, knee0: $knee0}}
+  speed_feedback: {type: command.speed_feedback}
   gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4,
                                             inh_pace: 1.0, ipsi_pace: 0.3}}
   # the load pathway into liftoff, gated by the gait (k = 1 is experiment A's product)
@@ -22,7 +32,20 @@ nodes:
   ipsi_exc: {type: product, lanes: legs}
   ipsi_cancel: {type: product, lanes: legs}
 edges:
-  - {from: speed.y, to: speed_gains.speed}
+  - {from: speed.y, to: speed_feedback.speed}
+  - {from: speed_feedback.command, to: speed_gains.speed}
+  - {from: plant.hip, to: odometry.hip}
+  - {from: plant.knee, to: odometry.knee}
+  - {from: plant.pitch, to: odometry.pitch}
+  - {from: mu_load.mu, to: odometry.load}
+  - {from: odometry.v, to: speed_feedback.v, map: from_FL, name: odometry_v_FL}
+  - {from: odometry.v, to: speed_feedback.v, map: from_FR, name: odometry_v_FR}
+  - {from: odometry.v, to: speed_feedback.v, map: from_HL, name: odometry_v_HL}
+  - {from: odometry.v, to: speed_feedback.v, map: from_HR, name: odometry_v_HR}
+  - {from: odometry.w, to: speed_feedback.w, map: from_FL, name: odometry_w_FL}
+  - {from: odometry.w, to: speed_feedback.w, map: from_FR, name: odometry_w_FR}
+  - {from: odometry.w, to: speed_feedback.w, map: from_HL, name: odometry_w_HL}
+  - {from: odometry.w, to: speed_feedback.w, map: from_HR, name: odometry_w_HR}
   - {from: speed_gains.stance, to: hip.stance_gain}
   - {from: speed_gains.swing, to: hip.swing_gain}
   - {from: speed.y, to: gait_gains.speed}
