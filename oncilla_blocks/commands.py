@@ -233,9 +233,12 @@ class SpeedFeedback(Block):
 
     estimate: v_hat' = m (V / max(W, w_min) - v_hat) / tau, m = min(1, W) (exact step), V
     and W the sums of the legs' w v and w (command.leg_odometry), so with no leg loaded
-    the estimate holds; correction: k' = rate (1 - v_hat / v_c) from t = ``start`` (forward
-    Euler), clipped to [k_min, k_max]. Against a plant whose speed is beta times its command
-    the loop settles at k = 1 / beta; rate 0 is the feed-forward map alone (k = 1).
+    the estimate holds; reference: r' = (v_c - r) / tau_ref (exact step), the command as
+    the plant and the estimate follow it; correction: k' = rate (1 - v_hat / r) from
+    t = ``start`` (forward Euler), clipped to [k_min, k_max]. Against a plant whose speed is
+    beta times its command the loop settles at k = 1 / beta; rate 0 is the feed-forward map
+    alone (k = 1). Without the reference a step of the command was an error of up to 75 %
+    for the second the estimate lagged, and wound k up (docs/RESULTS.md).
     """
 
     type_name = "command.speed_feedback"
@@ -243,6 +246,8 @@ class SpeedFeedback(Block):
 
     class Params(_P):
         tau: float = Field(0.5, gt=0.0, le=10.0, description="estimate's time constant [s]")
+        tau_ref: float = Field(1.0, gt=0.0, le=10.0,
+                               description="reference's time constant [s]")
         # the speed map is right within ~9 %: 1 / rate = 3 s removes the bias within the
         # first 10 s and keeps the estimate's 2 s jitter (1-2 %) out of the command
         rate: float = Field(0.33, ge=0.0, le=10.0, description="integral gain [1/s]")
@@ -261,15 +266,17 @@ class SpeedFeedback(Block):
     outputs = {"command": SPEED, "estimate": Port(unit="m/s", range=(0.0, 0.3),
                                                   doc="odometry speed"),
                "gain": GAIN}
-    state = {"vh": "v0", "k": 1.0}
+    state = {"vh": "v0", "k": 1.0, "ref": "v0"}
 
     @staticmethod
     def output(speed, vh, k):
         return k * speed, vh, k
 
     @staticmethod
-    def update(vh, k, v, w, speed, tau, rate, start, k_min, k_max, w_min, t, dt):
+    def update(vh, k, ref, v, w, speed, tau, tau_ref, rate, start, k_min, k_max, w_min, t,
+               dt):
         r = v / max(w, w_min)
         vh_next = r + (vh - r) * math.exp(-dt * min(1.0, w) / tau)
-        e = 1.0 - vh / max(speed, 0.01) if t >= start else 0.0
-        return vh_next, min(k_max, max(k_min, k + dt * rate * e))
+        e = 1.0 - vh / max(ref, 0.01) if t >= start else 0.0
+        return (vh_next, min(k_max, max(k_min, k + dt * rate * e)),
+                speed + (ref - speed) * math.exp(-dt / tau_ref))

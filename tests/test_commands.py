@@ -262,14 +262,16 @@ def test_leg_odometry_geometry_is_the_models():
 @pytest.mark.parametrize("mode", MODES)
 def test_speed_feedback_integrates_the_odometry_error(mode):
     """Constant inputs V, W, v_c: v_hat[n] = r (1 - e^(-n dt min(1, W) / tau)), r = V / W;
-    k[n+1] = k[n] + dt rate (1 - v_hat[n] / v_c) from t = start; command = k v_c."""
-    p = {"tau": 0.2, "rate": 0.5, "start": 0.1, "k_min": 0.7, "k_max": 1.3}
+    the reference ref[n] = v_c (1 - e^(-n dt / tau_ref)); k[n+1] = k[n] + dt rate
+    (1 - v_hat[n] / max(ref[n], 0.01)) from t = start; command = k v_c."""
+    p = {"tau": 0.2, "tau_ref": 0.3, "rate": 0.5, "start": 0.1, "k_min": 0.7, "k_max": 1.3}
     out = run_block("command.speed_feedback", p, {"speed": 0.1, "v": 0.212, "w": 2.0},
                     steps=1500, mode=mode)
     n = np.arange(1500)
     vh = 0.106 * (1.0 - np.exp(-n * 1e-3 / 0.2))
+    ref = 0.1 * (1.0 - np.exp(-n * 1e-3 / 0.3))
     assert out["estimate"] == pytest.approx(vh, rel=1e-9, abs=1e-15)
-    e = np.where(n * 1e-3 >= 0.1, 1.0 - vh / 0.1, 0.0)
+    e = np.where(n * 1e-3 >= 0.1, 1.0 - vh / np.maximum(ref, 0.01), 0.0)
     k = 1.0 + np.concatenate([[0.0], np.cumsum(1e-3 * 0.5 * e)[:-1]])
     assert out["gain"] == pytest.approx(k, rel=1e-9)
     assert out["command"] == pytest.approx(0.1 * k, rel=1e-9)
@@ -289,7 +291,7 @@ def test_speed_feedback_meets_a_plant_bias(beta, mode):
     nodes = {"cmd": {"type": "constant", "params": {"value": 0.1}},
              "w": {"type": "constant", "params": {"value": 2.0}},
              "fb": {"type": "command.speed_feedback",
-                    "params": {"tau": 0.05, "rate": 2.0, "start": 0.0}},
+                    "params": {"tau": 0.05, "tau_ref": 0.05, "rate": 2.0, "start": 0.0}},
              "plant": {"type": "gain", "params": {"k": 2.0 * beta}}}   # V = W beta command
     edges = [("cmd.y", "fb.speed"), ("w.y", "fb.w"), ("fb.command", "plant.u"),
              ("plant.y", "fb.v")]
