@@ -1,9 +1,9 @@
 """Descending commands (issue 14): run a commanded graph, read commanded against measured
 speed and the gait per window, and draw the two figures of docs/img/.
 
-    python -m runner.commands figures [--out docs/img]   # the two PNGs (seed 0, clean)
+    python -m runner.commands figures [--out docs/img]   # the three PNGs
     python -m runner.commands transitions [--seeds 5]    # step settling and gait switches
-    python -m runner.commands table RESULTS.csv [--axis speed|gait]   # a study as a table
+    python -m runner.commands table RESULTS.csv [--axis speed|command] [--split AXIS]
     python -m runner.commands check GRAPH [--set K=V ...] [--duration S] [--seed N]
                                         [--noise X] [--sensor-delay D] [--window S]
 """
@@ -62,8 +62,9 @@ def simulate(graph: str, sets: list[str] = (), duration: float = 30.0, seed: int
     _, g = prepare(RunOptions(graph=graph, sets=list(sets), noise=noise,
                               sensor_delay=sensor_delay))
     plant, profile = profile_of(g)
-    record = profile.records(g, plant) + [p for p in ("speed.y", "gait.y")
-                                          if p.split(".")[0] in g.nodes]
+    record = profile.records(g, plant) + [
+        p for p in ("speed.y", "gait.y", "speed_feedback.estimate", "speed_feedback.gain")
+        if p.split(".")[0] in g.nodes]
     sim = _simulator(g, record)
     sim.reset(seed)
     r = sim.run(duration)
@@ -160,6 +161,38 @@ def figure_speed(run: Run, path: Path, title: str) -> None:
     plt.close(fig)
 
 
+def figure_feedback(closed: Run, opened: Run, path: Path, title: str,
+                    width: float = 2.0) -> None:
+    """The speed over the last ``width`` s against the command and its 10 % band, with the
+    speed loop closed and open, and the odometry's estimate (closed loop)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 3.4))
+    cmd = closed.speed_cmd
+    ax.fill_between(closed.t, 0.9 * cmd, 1.1 * cmd, color="0.9", label="command +- 10 %")
+    ax.plot(closed.t, cmd, "k--", lw=1.0, label="commanded")
+    ax.plot(opened.t, moving_speed(opened, width), lw=1.0, color="tab:red",
+            label=f"measured, feed-forward map ({width:.0f} s window)")
+    ax.plot(closed.t, moving_speed(closed, width), lw=1.2, color="tab:blue",
+            label=f"measured, odometry loop ({width:.0f} s window)")
+    est = closed.traces.get("speed_feedback.estimate")
+    if est is not None:
+        ax.plot(closed.t, est, lw=0.6, color="tab:green", alpha=0.7,
+                label="odometry estimate (0.5 s)")
+    ax.set_xlim(2.0, float(closed.t[-1]))
+    ax.set_ylim(0.05, 0.18)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("forward speed [m/s]")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="upper left", fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def figure_gait(run: Run, path: Path, title: str, width: float = 3.0,
                 span: tuple[float, float] | None = None) -> None:
     """Stance bars per leg (Hildebrand's footfall diagram), the gait command and the label of
@@ -247,24 +280,35 @@ def figures(out: Path, graph: str = "graphs/commanded.yaml") -> int:
     figure_gait(run, out / "commands_gait.png",
                 f"{graph}: stepping across the gait commands (seed 0, clean)",
                 span=(26.0, 53.0))
-    print(f"{run.status}; wrote {out / 'commands_speed.png'}, {out / 'commands_gait.png'}")
+    steps = ["speed.times=[0,10,20]", "speed.values=[0.08,0.14,0.08]"]
+    closed = simulate(graph, steps, 30.0, 0, 0.05, "12ms")
+    opened = simulate(graph, [*steps, "speed_feedback.rate=0"], 30.0, 0, 0.05, "12ms")
+    figure_feedback(closed, opened, out / "commands_feedback.png",
+                    f"{graph}: speed steps under noise + delay (seed 0), the speed loop "
+                    "closed and open")
+    print(f"{run.status}, {closed.status}, {opened.status}; wrote "
+          f"{out / 'commands_speed.png'}, {out / 'commands_gait.png'}, "
+          f"{out / 'commands_feedback.png'}")
     return 0
 
 
-def study_table(results: Path, axis: str) -> list[str]:
-    """Markdown rows from a sweep's results.csv: per condition and case, falls, the measured
-    speed (mean and range over seeds), its worst error against the command (cases named by
-    the speed), the worst lag error against the gait's pattern (trot unless the case is named
-    trot / walk), and the labels."""
+def study_table(results: Path, axis: str, split: str | None = None) -> list[str]:
+    """Markdown rows from a sweep's results.csv: per condition (and value of the grid axis
+    ``split``, a column of its own) and case, falls, the measured speed (mean and range over
+    seeds), its worst error against the command (cases named by the speed), the worst lag
+    error against the gait's pattern (trot unless the case is named trot / walk), and the
+    labels."""
     import csv
 
     with Path(results).open() as f:
         rows = list(csv.DictReader(f))
-    out = ["| condition | command | runs | falls | speed (m/s) mean [min, max] | worst error "
-           "| gaits |", "|---|---|---|---|---|---|---|"]
+    head = "| condition | " + (f"{split} | " if split else "")
+    out = [head + "command | runs | falls | speed (m/s) mean [min, max] | worst error "
+           "| gaits |", "|---" * (7 + bool(split)) + "|"]
     groups: dict[tuple[str, str], list[dict]] = {}
     for r in rows:
-        groups.setdefault((r["condition"], r[axis]), []).append(r)
+        key = f"{r['condition']} | {r[split]}" if split else r["condition"]
+        groups.setdefault((key, r[axis]), []).append(r)
     for (cond, case), rs in sorted(groups.items()):
         v = [float(r["speed_mps"]) for r in rs if r["speed_mps"]]
         falls = sum(float(r["fell"] or 0) for r in rs)
@@ -293,6 +337,7 @@ def main(argv: list[str] | None = None) -> int:
     tb = sub.add_parser("table")
     tb.add_argument("results", help="a sweep's results.csv")
     tb.add_argument("--axis", default="speed", help="the grid axis: speed or gait")
+    tb.add_argument("--split", default=None, help="a second grid axis, as a column")
     c = sub.add_parser("check")
     c.add_argument("graph")
     c.add_argument("--set", action="append", default=[])
@@ -314,7 +359,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{cmd}  {label:22s} duty {duty:.2f} lags {lag}")
         return 0
     if a.cmd == "table":
-        print("\n".join(study_table(Path(a.results), a.axis)))
+        print("\n".join(study_table(Path(a.results), a.axis, a.split)))
         return 0
     if a.cmd == "transitions":
         print("\n".join(transitions(a.graph, list(range(a.seeds)))))
