@@ -4,6 +4,8 @@ speed and the gait per window, and draw the two figures of docs/img/.
     python -m runner.commands figures [--out docs/img]   # the three PNGs
     python -m runner.commands transitions [--seeds 5]    # step settling and gait switches
     python -m runner.commands table RESULTS.csv [--axis speed|command] [--split AXIS]
+    python -m runner.commands odometry [--set K=V ...] [--speeds 0.06,0.10,0.16]
+                                        # the odometry's estimate against the true speed
     python -m runner.commands check GRAPH [--set K=V ...] [--duration S] [--seed N]
                                         [--noise X] [--sensor-delay D] [--window S]
 """
@@ -292,6 +294,28 @@ def figures(out: Path, graph: str = "graphs/commanded.yaml") -> int:
     return 0
 
 
+def odometry_check(graph: str, sets: list[str], speeds: list[float], seed: int = 0,
+                   window: tuple[float, float] = (10.0, 30.0)) -> list[str]:
+    """Markdown rows: the odometry's estimate (speed_feedback.estimate, mean over the window)
+    against the true speed, the loop open (speed_feedback.rate=0, so every setting sees the
+    same walk), clean and under noise + delay; and the spread of the estimate's 2 s means."""
+    rows = ["| condition | command (m/s) | true speed (m/s) | estimate / true | sd of 2 s means "
+            "|", "|---|---|---|---|---|"]
+    for cond, (noise, delay) in CONDITIONS.items():
+        for v in speeds:
+            run = simulate(graph, [f"speed.values=[{v}]", "speed_feedback.rate=0", *sets],
+                           window[1], seed, noise, delay)
+            est = run.traces["speed_feedback.estimate"]
+            true = speed_over(run, *window)
+            edges_ = np.arange(window[0], window[1] - 1e-9, 2.0)
+            twos = [float(np.mean(est[(run.t >= a) & (run.t < a + 2.0)]))
+                    / speed_over(run, a, a + 2.0) for a in edges_]
+            w = (run.t >= window[0]) & (run.t < window[1])
+            rows.append(f"| {cond} | {v:.2f} | {true:.4f} | {np.mean(est[w]) / true:.3f} | "
+                        f"{np.std(twos):.3f} |")
+    return rows
+
+
 def study_table(results: Path, axis: str, split: str | None = None) -> list[str]:
     """Markdown rows from a sweep's results.csv: per condition (and value of the grid axis
     ``split``, a column of its own) and case, falls, the measured speed (mean and range over
@@ -338,6 +362,11 @@ def main(argv: list[str] | None = None) -> int:
     tb.add_argument("results", help="a sweep's results.csv")
     tb.add_argument("--axis", default="speed", help="the grid axis: speed or gait")
     tb.add_argument("--split", default=None, help="a second grid axis, as a column")
+    od = sub.add_parser("odometry")
+    od.add_argument("--graph", default="graphs/commanded.yaml")
+    od.add_argument("--set", action="append", default=[])
+    od.add_argument("--speeds", default="0.06,0.10,0.16")
+    od.add_argument("--seed", type=int, default=0)
     c = sub.add_parser("check")
     c.add_argument("graph")
     c.add_argument("--set", action="append", default=[])
@@ -360,6 +389,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if a.cmd == "table":
         print("\n".join(study_table(Path(a.results), a.axis, a.split)))
+        return 0
+    if a.cmd == "odometry":
+        speeds = [float(x) for x in a.speeds.split(",")]
+        print("\n".join(odometry_check(a.graph, a.set, speeds, a.seed)))
         return 0
     if a.cmd == "transitions":
         print("\n".join(transitions(a.graph, list(range(a.seeds)))))
