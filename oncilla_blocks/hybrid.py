@@ -281,7 +281,14 @@ class AdaptivePredictor(Block):
     map_j[i] <- map_j[i] + r (Psi_j - map_j[i]) for the four motoneurons j, and
     conf[i] <- conf[i] + r (1 - conf[i]). A bin visited k times with a constant target Psi
     holds Psi (1 - (1 - r)^k) (from a blank map) and confidence 1 - (1 - r)^k; learn = 0
-    leaves the map as it is. Outputs: the map at the current bin and its confidence.
+    leaves the map as it is.
+
+    Trust (``tolerance`` > 0): E, the squared prediction error e = mean_j (Psi_j - map_j[i])^2
+    filtered with time constant ``tau`` (E <- E + dt / tau (e - E)), scales the confidence by
+    trust = clip(2 - E / tolerance, 0, 1): 1 while the map predicts within tolerance, 0 at twice
+    it. A map the walk no longer matches (a blank map, a condition that changed) hands the leg
+    back to the reflexes it learns from until it matches again. Outputs: the map at the
+    current bin and its confidence.
     """
 
     type_name = "cpg.adaptive_predictor"
@@ -292,30 +299,40 @@ class AdaptivePredictor(Block):
         rate: float = Field(0.02, ge=0.0, le=1.0,
                             description="learning rate per step spent in a bin")
         learn: float = Field(1.0, ge=0.0, le=1.0, description="1 learns, 0 freezes the map")
+        tolerance: float = Field(0.0, ge=0.0, le=1.0,
+                                 description="trusted prediction error (0: always trusted)")
+        tau: float = Field(1.0, gt=0.0, description="prediction error filter [s]")
 
     inputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
               **{name: ACTIVITY for name in MOTONEURONS}}
     outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY}
-    state = {"visits": 0.0, "map_stance": Table("bins"), "map_swing": Table("bins"),
-             "map_touchdown": Table("bins"), "map_liftoff": Table("bins"),
-             "conf": Table("bins")}
+    state = {"visits": 0.0, "error": 0.0, "trust": 1.0, "map_stance": Table("bins"),
+             "map_swing": Table("bins"), "map_touchdown": Table("bins"),
+             "map_liftoff": Table("bins"), "conf": Table("bins")}
 
     @staticmethod
-    def output(phase, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins):
+    def output(phase, trust, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins):
         i = int(phase / TWO_PI * bins) % int(bins)
-        return map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i]
+        return map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i] * trust
 
     @staticmethod
-    def update(visits, phase, stance, swing, touchdown, liftoff, map_stance, map_swing,
-               map_touchdown, map_liftoff, conf, bins, rate, learn):
+    def update(visits, error, trust, phase, stance, swing, touchdown, liftoff, map_stance,
+               map_swing, map_touchdown, map_liftoff, conf, bins, rate, learn, tolerance, tau,
+               dt):
         i = int(phase / TWO_PI * bins) % int(bins)
+        e = 0.25 * ((stance - map_stance[i]) ** 2 + (swing - map_swing[i]) ** 2
+                    + (touchdown - map_touchdown[i]) ** 2 + (liftoff - map_liftoff[i]) ** 2)
         r = rate * learn
         map_stance[i] = map_stance[i] + r * (stance - map_stance[i])
         map_swing[i] = map_swing[i] + r * (swing - map_swing[i])
         map_touchdown[i] = map_touchdown[i] + r * (touchdown - map_touchdown[i])
         map_liftoff[i] = map_liftoff[i] + r * (liftoff - map_liftoff[i])
         conf[i] = conf[i] + r * (1.0 - conf[i])
-        return visits + learn
+        error_next = error + min(dt / tau, 1.0) * (e - error)
+        trust_next = 1.0
+        if tolerance > 0.0:
+            trust_next = min(max(2.0 - error_next / tolerance, 0.0), 1.0)
+        return visits + learn, error_next, trust_next
 
 
 @register

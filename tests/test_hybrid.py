@@ -168,6 +168,25 @@ def test_adaptive_predictor_learns_each_bin_apart_and_not_when_learning_is_off()
     assert np.count_nonzero(learned) == 1
 
 
+def test_adaptive_predictor_trust_follows_the_filtered_prediction_error():
+    """rate 1 learns a bin in one step: the error e_0 = mean_j Psi_j^2 of the blank map, then
+    0, so E_k = a e_0 (1 - a)^(k - 1) with a = dt / tau, and the confidence output at step k
+    is conf (1 from step 1) x clip(2 - E_k / tolerance, 0, 1)."""
+    targets = {"stance": 1.0, "swing": 0.0, "touchdown": 0.0, "liftoff": 0.0}
+    dt, tau, tol, steps = 1e-3, 0.01, 0.005, 40
+    out = run_block("cpg.adaptive_predictor",
+                    {"bins": 8, "rate": 1.0, "tolerance": tol, "tau": tau},
+                    {"phase": 1.0, **targets}, steps=steps, dt=dt)
+    a, e0, k = dt / tau, 0.25, np.arange(1, steps)
+    expected = np.clip(2.0 - a * e0 * (1 - a) ** (k - 1) / tol, 0.0, 1.0)
+    assert out["confidence"][0] == 0.0
+    np.testing.assert_allclose(out["confidence"][1:], expected, rtol=1e-9, atol=1e-12)
+    assert expected[0] == 0.0 and expected[-1] == 1.0   # the test spans distrust to trust
+    # tolerance 0 (the default): trust is never applied
+    plain = _adaptive(steps, 1.0, targets, 1.0)
+    assert np.all(plain["confidence"][1:] == 1.0)
+
+
 def test_adaptive_predictor_modes_agree_bit_for_bit():
     targets = {"stance": 0.7, "swing": 0.2, "touchdown": 0.4, "liftoff": 0.9}
     a = _adaptive(30, 4.0, targets, 0.07)

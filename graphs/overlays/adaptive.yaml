@@ -13,7 +13,11 @@ nodes:
   # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms, seeds
   # 0-4); sigma's ratio stays 0.95: 0.8 gained ~1 ms under noise but made the clean gait
   # irregular (8.0 vs 1.8 ms)
-  learned: {type: cpg.adaptive_predictor, lanes: legs, params: {bins: 64, rate: 0.02}}
+  # tolerance 0.02: the filtered squared prediction error under steady noise is 0.006-0.011,
+  # after a change of condition 0.04-0.06; above it the leg goes back to its reflexes while
+  # the map relearns (clean -> noise re-settles in 9 s instead of 20, seeds 0-2)
+  learned: {type: cpg.adaptive_predictor, lanes: legs,
+            params: {bins: 64, rate: 0.02, tolerance: 0.02}}
 edges:
   - {from: plant.foot_force, to: rhythm.grf}
   - {from: rhythm.phase, to: learned.phase}
