@@ -31,7 +31,13 @@ nodes:
   stumbling: {type: reflex.stumbling, lanes: legs,
               # Table 7.1 hip targets; the knee target re-tuned to our knee convention (flexion
               # from straight, 65 at the stop): 110, past the normal step's limit (kmax)
-              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 110.0}}
+              # boost and step over are ours (issue 13, a full-width 3.5 cm bar): eq. 5.7 alone
+              # (1500 sin 18 = 464 deg/s at 92) stalls against kmax's repeller (607 at 93), a
+              # 3 cm lift, and eq. 5.6 only balances the swing drive, so a hind shank rested on
+              # the bar's edge (clean seed 3: 60 s); 1000 more passes both. The step over (25 deg,
+              # 0.1 s) takes the withdrawn foot past AEP, which put it down 1 cm before the bar
+              params: {hip_target: {fore: -7.0, hind: -10.0}, knee_target: 110.0,
+                       boost: 1000.0, over_rate: 1000.0, over_target: 25.0, tau: 0.1}}
   vestibular: {type: reflex.vestibulospinal, lanes: legs, params: {sign: {fore: 1, hind: -1}}}
   # joint outputs, eqs 5.12-5.13 (Table 7.1 rates, but gamma_h re-tuned 400 -> 300 deg/s:
   # a slower swing overshoots AEP less under the 12 ms delay; sd of T_st under noise plus

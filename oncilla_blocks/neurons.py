@@ -100,7 +100,17 @@ class StumblingReflex(Block):
     """Stumbling reflex, eqs 5.6-5.7, gated by dorsum contact and active in swing only.
 
     zeta_StH = -w lambda sin(theta_h - Theta_StH), zeta_StK = -w lambda sin(theta_k - Theta_StK),
-    times mu_DC and the swing gate (1 - mu_GC).
+    times mu_DC and the swing gate s = 1 - mu_GC.
+
+    Beyond the thesis, two terms that are exactly 0 until the dorsum is clearly touched in
+    swing, c = max(0, 2 mu_DC - 1) s (0 below mu_DC = 1/2):
+
+    * boost: both attractors gain lambda_B c, the knee's lambda_B max(c, m), so the touch
+      flexes the knee past a joint's repeller (joint.knee kmax) and withdraws the hip against
+      the swing drive;
+    * step over: a memory m' = max(c, m exp(-dt / tau)), cleared in stance (s <= 1/2), carries
+      the withdrawn leg forward once the touch ends, -w lambda_O m (1 - mu_DC) s
+      sin(theta_h - Theta_SO), past the AEP that would put the foot down before the obstacle.
     """
 
     type_name = "reflex.stumbling"
@@ -111,16 +121,36 @@ class StumblingReflex(Block):
         rate: float = Field(1500.0, ge=0.0, description="lambda_St, attractor strength [deg/s]")
         hip_target: float = Field(-10.0, description="Theta_StH [deg]")
         knee_target: float = Field(110.0, description="Theta_StK [deg]")
+        boost: float = Field(0.0, ge=0.0, description="lambda_B, added for a clear touch "
+                             "(not in the thesis; 0 = eqs 5.6-5.7 alone) [deg/s]")
+        over_rate: float = Field(0.0, ge=0.0, description="lambda_O, step-over attractor after "
+                                 "the touch (not in the thesis; 0 = none) [deg/s]")
+        over_target: float = Field(25.0, description="Theta_SO, where the step over carries "
+                                   "the hip [deg]")
+        tau: float = Field(0.1, gt=0.0, description="decay of the touch's memory m [s]")
 
     inputs = {"hip": DEG_PORT, "knee": KNEE_PORT, "dorsum": ACTIVITY,
               "swing": Port(unit="1", range=(0.0, 1.0), doc="1 in swing (1 - mu_GC)")}
     outputs = {"hip_rate": RATE, "knee_rate": RATE}
+    state = {"m": 0.0}
 
     @staticmethod
-    def output(hip, knee, dorsum, swing, w, rate, hip_target, knee_target):
+    def output(m, hip, knee, dorsum, swing, w, rate, hip_target, knee_target, boost, over_rate,
+               over_target):
         g = w * rate * dorsum * swing
-        return (-g * math.sin(math.radians(hip - hip_target)),
-                -g * math.sin(math.radians(knee - knee_target)))
+        # sensor noise alone leaves mu_DC < 1e-6, so c, m and both added terms stay exactly 0
+        # wherever nothing touches the dorsum: such runs do not move a bit
+        c = max(0.0, 2.0 * dorsum - 1.0) * swing
+        sh = math.sin(math.radians(hip - hip_target))
+        sk = math.sin(math.radians(knee - knee_target))
+        over = w * over_rate * m * (1.0 - dorsum) * swing
+        return (-g * sh - w * boost * c * sh - over * math.sin(math.radians(hip - over_target)),
+                -g * sk - w * boost * max(c, m) * sk)
+
+    @staticmethod
+    def update(m, dorsum, swing, tau, dt):
+        c = max(0.0, 2.0 * dorsum - 1.0) * swing
+        return max(c, m * math.exp(-dt / tau) * (1.0 if swing > 0.5 else 0.0))
 
 
 @register
