@@ -105,7 +105,7 @@ class StumblingReflex(Block):
     Beyond the thesis, two terms that are exactly 0 until the dorsum is clearly touched in
     swing, c = max(0, 2 mu_DC - 1) s (0 below mu_DC = 1/2):
 
-    * boost: both attractors gain lambda_B c, the knee's lambda_B max(c, m), so the touch
+    * boost: both attractors gain lambda_B c, the knee's lambda_B max(c, m s), so the touch
       flexes the knee past a joint's repeller (joint.knee kmax) and withdraws the hip against
       the swing drive;
     * step over: a memory m' = max(c, m exp(-dt / tau)), cleared in stance (s <= 1/2), carries
@@ -145,7 +145,7 @@ class StumblingReflex(Block):
         sk = math.sin(math.radians(knee - knee_target))
         over = w * over_rate * m * (1.0 - dorsum) * swing
         return (-g * sh - w * boost * c * sh - over * math.sin(math.radians(hip - over_target)),
-                -g * sk - w * boost * max(c, m) * sk)
+                -g * sk - w * boost * max(c, m * swing) * sk)
 
     @staticmethod
     def update(m, dorsum, swing, tau, dt):

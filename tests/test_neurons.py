@@ -81,6 +81,55 @@ def test_stumbling_reflex_attracts_only_in_swing_with_dorsum_contact(mode):
 
 
 @pytest.mark.parametrize("mode", MODES)
+def test_stumbling_boost_adds_to_both_attractors_for_a_clear_touch_only(mode):
+    """Beyond the thesis: lambda_B c more, c = max(0, 2 mu_DC - 1) (1 - mu_GC); at or below
+    mu_DC = 1/2 the outputs are eqs 5.6-5.7's bit for bit."""
+    p = {"rate": 1000.0, "hip_target": -10.0, "knee_target": 95.0, "boost": 600.0}
+    u = {"hip": 20.0, "knee": 70.0, "swing": 1.0}
+    clear = run_block("reflex.stumbling", p, {**u, "dorsum": 0.75}, steps=5, mode=mode)
+    g = 1000.0 * 0.75 + 600.0 * 0.5
+    assert np.allclose(clear["hip_rate"], -g * math.sin(math.radians(30.0)), rtol=1e-12)
+    assert np.allclose(clear["knee_rate"], g * math.sin(math.radians(25.0)), rtol=1e-12)
+    for dorsum in (0.5, 1e-6):
+        faint = run_block("reflex.stumbling", p, {**u, "dorsum": dorsum}, steps=5, mode=mode)
+        thesis = run_block("reflex.stumbling", {**p, "boost": 0.0}, {**u, "dorsum": dorsum},
+                           steps=5, mode=mode)
+        for port in ("hip_rate", "knee_rate"):
+            assert np.array_equal(faint[port], thesis[port])
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_stumbling_step_over_follows_a_touch_decays_and_clears_in_stance(mode):
+    """Beyond the thesis: after a touch (mu_DC 1 for 10 ms, in swing) the memory m = exp(-t /
+    tau) drives the hip to Theta_SO, -lambda_O m sin(theta_h - Theta_SO), and the knee on with
+    -lambda_B m sin(theta_k - Theta_StK); a stance (t = 0.1-0.15 s) clears m for good."""
+    from blocks import Simulator, build
+    from blocks.loader import Resolved
+    from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
+
+    tau, lam_o, lam_b = 0.05, 800.0, 500.0
+    p = {"rate": 1000.0, "hip_target": -10.0, "knee_target": 110.0, "boost": lam_b,
+         "over_rate": lam_o, "over_target": 25.0, "tau": tau}
+    nodes = {"dorsum": NodeSpec(type="schedule", params={"times": [0.0, 0.0105],
+                                                         "values": [1.0, 0.0]}),
+             "swing": NodeSpec(type="schedule", params={"times": [0.0, 0.1005, 0.1505],
+                                                        "values": [1.0, 0.0, 1.0]}),
+             "hip": NodeSpec(type="constant", params={"value": 5.0}),
+             "knee": NodeSpec(type="constant", params={"value": 80.0}),
+             "dut": NodeSpec(type="reflex.stumbling", params=p)}
+    edges = [EdgeSpec(**{"from": f"{k}.y", "to": f"dut.{k}"})
+             for k in ("dorsum", "swing", "hip", "knee")]
+    graph = build(Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<test>"))
+    tr = Simulator(graph, mode=mode, record=["dut.*"]).run(0.3).traces
+    hip, knee = tr["dut.hip_rate"].ravel(), tr["dut.knee_rate"].ravel()
+    assert np.allclose(hip[:11], -(1000.0 + lam_b) * math.sin(math.radians(15.0)))
+    m = np.exp(-np.arange(90) * 1e-3 / tau)        # 11 .. 100 ms: the touch is over
+    assert np.allclose(hip[11:101], lam_o * m * math.sin(math.radians(20.0)), rtol=1e-9)
+    assert np.allclose(knee[11:101], lam_b * m * math.sin(math.radians(30.0)), rtol=1e-9)
+    assert np.all(hip[101:] == 0.0) and np.all(knee[101:] == 0.0)
+
+
+@pytest.mark.parametrize("mode", MODES)
 def test_vestibulospinal_flexes_fore_and_extends_hind_when_climbing(mode):
     """Eq. 5.8 with section 7.1.2's signs: nose up (+pitch) flexes fore knees (+rate)."""
     fore = run_block("reflex.vestibulospinal", {"rate": 100.0, "sign": 1.0},
