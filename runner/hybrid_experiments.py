@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from blocks.atomic import write_json, write_text
+from blocks.errors import UserError
 from blocks.yamlsafe import load_yaml
 from oncilla_blocks.analysis import LEGS
 from oncilla_blocks.cpg_analysis import learn, passive_report
@@ -30,6 +31,13 @@ from .study import StudySpec
 
 PASSIVE, MAPPED, MODELS = "hybrid_passive.yaml", "hybrid_passive_mapped.yaml", "hybrid_models.yaml"
 LEARN_START = 10.0   # s: the maps and the passive tables skip the start-up
+# s: learn() and passive_report() need two whole step cycles per leg after LEARN_START (three
+# liftoffs, and three CPG phase wraps for the report). The slowest gait, the 12 ms delay's,
+# steps every 1.11 s: measured (seeds 100, 101), its FL's third wrap after 10 s comes at
+# 12.8 s in all three passive stages. At 12 s the experiment stopped after its first stage
+# (FL: one cycle); at 13 s every map and passive table was made, and 16 s ran through. 14 s
+# leaves about one step period of margin for a gait slower than today's.
+MIN_DURATION = 14.0
 
 
 def map_files(path: Path) -> dict[str, str]:
@@ -74,6 +82,12 @@ def run_name(job: Job) -> str:
 
 def run_all(out: Path, duration: float = 60.0, seeds: list[int] | None = None,
             workers: int = 2, studies: Path = STUDIES) -> dict:
+    if duration < MIN_DURATION:   # before any run: it would stop after the first stage
+        raise UserError(f"the hybrid experiment needs at least {MIN_DURATION:g} s, got "
+                        f"{duration:g}: its predictor maps are learned from the passive runs "
+                        f"after {LEARN_START:g} s, from two whole step cycles per leg, which "
+                        "the delayed gait (a step every 1.1 s) completes at 12.8 s",
+                        "--duration")
     out.mkdir(parents=True, exist_ok=True)
     root = out.resolve()
     files = map_files(studies / MAPPED)
@@ -100,7 +114,8 @@ def run_all(out: Path, duration: float = 60.0, seeds: list[int] | None = None,
                 "step_period": learned[job.condition]["step_period_s"]}
         else:
             stats[name] = _stats(_metrics(row))
-    summary = {"maps": maps, "runs": stats,
+    summary = {"maps": maps, "runs": stats, "duration": duration,
+               "search_duration": max(j.duration for j, _ in runs if j.part == "search"),
                "seeds": sorted({j.seed for j, _ in runs if j.part == "reflex"}),
                "search_seeds": sorted({j.seed for j, _ in runs if j.part == "search"})}
     write_json(out / "summary.json", summary)
@@ -134,8 +149,10 @@ def _mean(stats: dict, prefix: str, seeds: list[int], key: str) -> float:
 
 def summarize(summary: dict, out: Path) -> str:
     runs, seeds, maps = summary["runs"], summary["seeds"], summary["maps"]
+    duration = summary.get("duration", 60.0)   # summaries written before it was kept: 60 s
     lines = ["# Hybrid controller experiments (measured on our plant)", "",
-             f"Command: `blocks experiment hybrid --out {out}`. 60 s runs, statistics from 5 s, "
+             f"Command: `blocks experiment hybrid --out {out}`. {duration:g} s runs, "
+             "statistics from 5 s, "
              "the contact filter of the analysis settings (1 N on, 0.5 N off, 30 ms minimum "
              "stance and gap). Spreads are means over the four legs; the robust spread "
              "(1.4826 x MAD) is beside each sd. A predictor is learned per condition from "
@@ -179,7 +196,8 @@ def summarize(summary: dict, out: Path) -> str:
                             f"{ref['sd_st'] * 1e3:.1f} ms ({worse:+.1f} ms, limit +2 ms): "
                             f"{'holds' if worse <= 2.0 else 'does not hold'}")
     lines += ["", "The central claim:", ""] + verdicts + [""]
-    lines += ["## Best model and share per condition (search over models 4, 9, 11; 30 s, "
+    lines += ["## Best model and share per condition (search over models 4, 9, 11; "
+              f"{summary.get('search_duration', 30.0):g} s, "
               "seeds " + ", ".join(map(str, summary["search_seeds"])) + ")", "",
               "| condition | best | sd T_st (ms) | robust | sd T_sw (ms) | v (m/s) |",
               "|---|---|---|---|---|---|"]

@@ -102,6 +102,25 @@ def test_hybrid_studies_expand_to_the_staged_runs():
     assert {f"model{m:02d}_40" for m in range(1, 12)} <= set(names)
 
 
+def test_a_hybrid_experiment_too_short_to_learn_its_maps_is_refused_up_front(tmp_path, capsys):
+    """Under MIN_DURATION the first stage's maps cannot be learned (two whole step cycles per
+    leg after LEARN_START): one --duration line, exit 2, before any run or folder."""
+    from runner.cli import main
+
+    out = tmp_path / "hybrid"
+    least = hybrid_experiments.MIN_DURATION
+    assert least > hybrid_experiments.LEARN_START
+    assert main(["experiment", "hybrid", "--duration", "12", "--seeds", "0",
+                 "--out", str(out)]) == 2
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert len(err) == 1, err
+    assert err[0].startswith(f"--duration: the hybrid experiment needs at least {least:g} s, "
+                             "got 12: ")
+    assert not out.exists()
+    with pytest.raises(UserError, match="at least"):
+        hybrid_experiments.run_all(out, duration=least - 0.001, seeds=[0], workers=1)
+
+
 def test_vars_replace_defaults_and_a_typo_is_located(tmp_path):
     study = tmp_path / "s.yaml"
     graph = STUDIES.parent / "graphs" / "hybrid" / "model11.yaml"
