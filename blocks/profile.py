@@ -19,6 +19,9 @@ class RunProfile:
 
     name = "generic"
     roles: dict[str, str] = {}        # role -> what the signal must be
+    # the standard traces its analysis reads: name -> columns (1: a plain series); a run
+    # folder is checked for them (shapes, numbers) before it is analysed
+    analysed_traces: dict[str, int] = {}
 
     def records(self, graph, nid: str) -> list[str]:
         return [f"{nid}.*"]
@@ -36,6 +39,14 @@ class RunProfile:
         """Metrics (and, with figures, the report) of a finished run folder; may add its own
         phases to ``timing``."""
         return None
+
+    def metrics_ok(self, metrics: dict) -> bool:
+        """Whether a metrics.json read back holds what ``compare_rows`` reads."""
+        return isinstance(metrics.get("status"), str)
+
+    def compare_rows(self, metrics: list[dict]) -> list[list[str]]:
+        """`blocks compare`'s table: a row per metric (its name first), a cell per run."""
+        return [["status"] + [m["status"] for m in metrics]]
 
     def render(self, run_dir: Path, video: Path) -> Path:
         raise NotImplementedError(f"the {self.name} profile cannot render a video")

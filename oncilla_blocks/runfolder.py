@@ -18,8 +18,9 @@ import numpy as np
 
 from blocks.atomic import write_json
 from blocks.profile import RunProfile
+from blocks.spec import is_finite_number as _number
 
-from .analysis import AnalysisError, Settings, analyze, contact_from_force
+from .analysis import LEGS, AnalysisError, Settings, analyze, contact_from_force
 
 # role -> what the signal is; a graph declares them (`roles:`), the report reads them
 ROLES = {
@@ -36,6 +37,13 @@ ROLES = {
 }
 
 
+# the standard traces the gait analysis reads: name -> columns (1 = a plain series)
+ANALYSED = {"t": 1, "trunk_pos": 3, "trunk_rpy": 3, "trunk_acc": 3, "trunk_gyro": 3,
+            "foot_force": len(LEGS), "hip": len(LEGS), "knee": len(LEGS)}
+# the scalar metrics `blocks compare` lists after the per-leg ones
+COMPARED = ("disp", "harm", "stab", "reward", "speed_mps")
+
+
 def role_traces(traces: dict[str, np.ndarray], roles: dict[str, str]) -> dict[str, np.ndarray]:
     """The recorded signal of every declared role, keyed by role."""
     return {role: traces[sig] for role, sig in (roles or {}).items() if sig in traces}
@@ -46,6 +54,9 @@ class OncillaProfile(RunProfile):
 
     name = "oncilla"
     roles = ROLES
+    analysed_traces = ANALYSED
+    lanes = LEGS          # the keys of metrics.json's per-leg 'legs'
+    compared = COMPARED
 
     def records(self, graph, nid: str) -> list[str]:
         return [f"{nid}.*", *graph.resolved.spec.roles.values()]
@@ -76,6 +87,36 @@ class OncillaProfile(RunProfile):
             timing["report_figures_s"] = time.perf_counter() - middle
         return metrics
 
+    def metrics_ok(self, metrics):
+        legs = metrics.get("legs")
+        return (isinstance(metrics.get("status"), str)
+                and all(metrics.get(k) is None or _number(metrics.get(k)) for k in self.compared)
+                and (legs is None or (isinstance(legs, dict) and all(
+                    isinstance(v, dict) and _number(v.get("duty_factor"))
+                    and all(_number(v.get(f"{key}_{s}_s")) for key in ("T_sw", "T_st")
+                            for s in ("mean", "sd"))
+                    for v in legs.values()))))
+
+    def compare_rows(self, metrics):
+        def leg(m: dict, name: str) -> dict | None:
+            return (m.get("legs") or {}).get(name)
+
+        def times(key: str, name: str) -> list[str]:
+            cells = [f"{s[key + '_mean_s']:.3f} ± {s[key + '_sd_s']:.3f}" if s else "n/a"
+                     for s in (leg(m, name) for m in metrics)]
+            return [f"{key} {name}"] + cells
+
+        rows = [["status"] + [m["status"] for m in metrics],
+                ["gait"] + [str(m.get("gait")) for m in metrics]]
+        rows += [times("T_sw", name) for name in self.lanes]
+        rows += [times("T_st", name) for name in self.lanes]
+        rows += [[f"β {name}"] + [f"{s['duty_factor']:.3f}" if s else "n/a"
+                                  for s in (leg(m, name) for m in metrics)]
+                 for name in self.lanes]
+        for key in self.compared:
+            rows.append([key] + ["n/a" if m.get(key) is None else f"{m[key]:.3f}"
+                                 for m in metrics])
+        return rows
 
     def render(self, run_dir, video):
         from .render import render_run

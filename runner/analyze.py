@@ -1,7 +1,9 @@
 """`blocks analyze` and `blocks compare`: metrics and reports from a run folder.
 
 A run folder given on the command line is checked before it is read (``check_run_folder``):
-a missing or corrupt run.json, traces.npz or metrics.json is one line naming the file.
+a missing or corrupt run.json, traces.npz or metrics.json is one line naming the file. Which
+traces an analysis reads and which metrics a comparison lists are the run's profile's (the
+``RunProfile`` of the boundary type in run.json): this module names no plant.
 """
 
 from __future__ import annotations
@@ -18,13 +20,9 @@ import numpy as np
 from blocks.atomic import write_text
 from blocks.errors import UserError
 from blocks.yamlsafe import decode_text, read_capped
-from oncilla_blocks.analysis import LEGS, AnalysisError
 
 MAX_JSON_BYTES = 50_000_000
 MAX_TRACE_BYTES = 8 * 2**30   # uncompressed size of all arrays of one traces.npz
-# the traces an analysis reads: name -> columns (1 = a plain series)
-ANALYSED = {"t": 1, "trunk_pos": 3, "trunk_rpy": 3, "trunk_acc": 3, "trunk_gyro": 3,
-            "foot_force": 4, "hip": 4, "knee": 4}
 
 
 def read_json(path: Path, what: str) -> dict:
@@ -103,9 +101,10 @@ def load_npz(path: Path) -> dict[str, np.ndarray]:
         raise UserError(f"damaged ({type(exc).__name__}: {exc})", str(path)) from None
 
 
-def check_run_folder(run_dir: str | Path, analysed: bool = False) -> dict:
+def check_run_folder(run_dir: str | Path, analysed: dict[str, int] | None = None) -> dict:
     """run.json of a run folder, after checking the folder, run.json and traces.npz; with
-    ``analysed``, also the traces an analysis reads (shapes, at least two samples)."""
+    ``analysed`` (a profile's ``analysed_traces``: name -> columns), also those traces
+    (shapes, numbers; at least two samples)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         why = "no such folder" if not run_dir.exists() else "not a folder"
@@ -119,7 +118,7 @@ def check_run_folder(run_dir: str | Path, analysed: bool = False) -> dict:
     if len(t) < 2:
         raise UserError(f"the run has {len(t)} samples (status '{run['status']}'); there is "
                         "nothing to analyse", str(run_dir / "traces.npz"))
-    for name, width in ANALYSED.items() if analysed else ():
+    for name, width in (analysed or {}).items():
         a = traces.get(name)
         shape = (len(t),) if width == 1 else (len(t), width)
         if a is None or a.shape != shape or not np.issubdtype(a.dtype, np.number):
@@ -129,64 +128,53 @@ def check_run_folder(run_dir: str | Path, analysed: bool = False) -> dict:
     return run
 
 
-def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None = None) -> dict:
-    """Metrics and report of a run folder, by the profile of the plant that made it."""
+def run_profile(run: dict):
+    """The RunProfile of the boundary type that made a run (its run.json), or None."""
     from blocks.block import registry
 
+    cls = registry().get(run.get("boundary_type") or "")
+    return getattr(cls, "profile", None)
+
+
+def analyze_run(run_dir: str | Path, window: tuple[float, float | None] | None = None) -> dict:
+    """Metrics and report of a run folder, by the profile of the plant that made it."""
     run_dir = Path(run_dir)
     run = check_run_folder(run_dir)
-    cls = registry().get(run.get("boundary_type") or "")
-    profile = getattr(cls, "profile", None)
+    profile = run_profile(run)
     if profile is None:
-        raise AnalysisError(f"{run_dir}: the run has no plant with an analysis profile "
-                            f"(boundary type {run.get('boundary_type')!r})")
-    if getattr(profile, "name", "") == "oncilla":
-        check_run_folder(run_dir, analysed=True)
+        raise UserError(f"the run has no plant with an analysis profile (boundary type "
+                        f"{run.get('boundary_type')!r})", str(run_dir))
+    if profile.analysed_traces:
+        check_run_folder(run_dir, profile.analysed_traces)
     return profile.analyze(run_dir, window)
 
 
-def _load_metrics(run_dir: Path) -> dict:
+def _load_metrics(run_dir: Path):
+    """metrics.json of a run folder, checked by the profile of its run.json; (profile,
+    metrics)."""
     path = Path(run_dir) / "metrics.json"
     if not Path(run_dir).is_dir():
         raise UserError("no such run folder", str(run_dir))
     if not path.exists():
         raise UserError("no metrics.json; run `blocks analyze` on the folder first", str(path))
+    profile = run_profile(_check_run_json(Path(run_dir) / "run.json"))
+    if profile is None:
+        raise UserError("the run has no plant with an analysis profile; nothing to compare",
+                        str(run_dir))
     m = read_json(path, "metrics.json")
-    ok = isinstance(m.get("status"), str)
-    ok = ok and all(m.get(k) is None or _number(m.get(k))
-                    for k in ("disp", "harm", "stab", "reward", "speed_mps"))
-    legs = m.get("legs")
-    ok = ok and (legs is None or (isinstance(legs, dict) and all(
-        isinstance(v, dict) and all(_number(v.get(f"{key}_{s}_s")) for key in ("T_sw", "T_st")
-                                    for s in ("mean", "sd")) and _number(v.get("duty_factor"))
-        for v in legs.values())))
-    if not ok:
+    if not profile.metrics_ok(m):
         raise UserError("not a metrics.json written by `blocks analyze`", str(path))
-    return m
+    return profile, m
 
 
 def compare_rows(run_dirs: list[Path]) -> tuple[list[str], list[list[str]]]:
     header = ["metric"] + [Path(d).name for d in run_dirs]
-    metrics = [_load_metrics(Path(d)) for d in run_dirs]
-
-    def leg_row(key: str, leg: str) -> list[str]:
-        cells = []
-        for m in metrics:
-            s = (m.get("legs") or {}).get(leg)
-            cells.append(f"{s[key + '_mean_s']:.3f} ± {s[key + '_sd_s']:.3f}" if s else "n/a")
-        return [f"{key} {leg}"] + cells
-
-    rows = [["status"] + [m["status"] for m in metrics],
-            ["gait"] + [str(m.get("gait")) for m in metrics]]
-    rows += [leg_row("T_sw", leg) for leg in LEGS] + [leg_row("T_st", leg) for leg in LEGS]
-    def duty(m: dict, leg: str) -> str:
-        s = (m.get("legs") or {}).get(leg)
-        return f"{s['duty_factor']:.3f}" if s else "n/a"
-
-    rows += [[f"β {leg}"] + [duty(m, leg) for m in metrics] for leg in LEGS]
-    for key in ("disp", "harm", "stab", "reward", "speed_mps"):
-        rows.append([key] + ["n/a" if m.get(key) is None else f"{m[key]:.3f}" for m in metrics])
-    return header, rows
+    loaded = [_load_metrics(Path(d)) for d in run_dirs]
+    names = {type(p).__name__ for p, _ in loaded}
+    if len(names) > 1:
+        raise UserError(f"the runs come from plants of different profiles "
+                        f"({', '.join(sorted(names))}); compare runs of one plant")
+    return header, loaded[0][0].compare_rows([m for _, m in loaded])
 
 
 def compare(run_dirs: list[Path], thesis: dict[str, str] | None, out: Path | None) -> str:
