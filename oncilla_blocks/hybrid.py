@@ -221,9 +221,11 @@ class AdaptivePhase(Block):
     below ``release`` and shrinks by dt each step above it, so neither contact chatter within
     a stance (dips for a few ms) nor sensor noise in the air counts as a step. At each onset
     after the first, with
-    the step period T since the last onset (0.2 .. 3 s), omega <- omega + gain (margin 2 pi / T
+    the step period T since the last onset (0.2 .. 3 s), omega <- omega + g (margin 2 pi / T
     - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
-    (1 - gain) per cycle. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
+    (1 - g) per cycle, g = gain + trust (trusted_gain - gain): an optional ``trust`` input (an
+    adaptive map's, default 1) lets omega follow fast while the map is not trusted and steady
+    once it is. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
     of GRF in stance, rate ``load_rate`` per step), as `blocks learn-predictor` sets it from a
     passive run. No passive run or predictor file is needed.
     """
@@ -235,6 +237,8 @@ class AdaptivePhase(Block):
         omega0: float = Field(2.0 * math.pi, gt=0.0, description="start rate [rad/s]")
         margin: float = Field(1.1, gt=0.0, le=3.0, description="omega = margin 2 pi / T")
         gain: float = Field(0.3, ge=0.0, le=1.0, description="omega's step per cycle")
+        trusted_gain: float = Field(0.3, ge=0.0, le=1.0,
+                                    description="omega's step per cycle at trust 1")
         ratio: float = Field(0.95, ge=0.0, le=2.0, description="sigma = ratio omega / load")
         # sensor noise (5 % is 1.5 N) and contact chatter must not count as steps
         threshold: float = Field(6.0, ge=0.0, description="stance onset: GRF above this [N]")
@@ -245,7 +249,9 @@ class AdaptivePhase(Block):
         load_rate: float = Field(0.002, ge=0.0, le=1.0, description="load filter per step")
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
 
-    inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg")}
+    inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg"),
+              "trust": Port(unit="1", range=(0.0, 1.0), default=1.0,
+                            doc="the map's trust: omega steps by trusted_gain once trusted")}
     outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
                "omega": Port(unit="rad/s", range=(0.0, 30.0), private=True)}
     state = {"phi": 0.0, "w": "omega0", "t_last": -1.0, "unloaded": 0.0, "load": "load0"}
@@ -255,15 +261,16 @@ class AdaptivePhase(Block):
         return phi, w
 
     @staticmethod
-    def update(phi, w, t_last, unloaded, load, grf, margin, gain, ratio, threshold, release,
-               min_swing, load_rate, start, t, dt):
+    def update(phi, w, t_last, unloaded, load, grf, trust, margin, gain, trusted_gain, ratio,
+               threshold, release, min_swing, load_rate, start, t, dt):
         on = 1.0 if grf > threshold else 0.0
         onset = on * (unloaded >= min_swing) * (unloaded > 0.0)
         evidence = unloaded + (dt if grf < release else -dt)
         evidence = min(max(evidence, 0.0), 2.0 * min_swing + dt) * (1.0 - onset)
         period = t - t_last
         valid = onset * (t_last >= 0.0) * (period > 0.2) * (period < 3.0)
-        w_next = w + valid * gain * (margin * TWO_PI / max(period, 1e-3) - w)
+        g = gain + trust * (trusted_gain - gain)
+        w_next = w + valid * g * (margin * TWO_PI / max(period, 1e-3) - w)
         sigma = ratio * w / max(load, 1e-3)
         rate = (w - sigma * grf * math.cos(phi)) * (t >= start)
         nxt = phi + dt * rate
@@ -305,7 +312,8 @@ class AdaptivePredictor(Block):
 
     inputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
               **{name: ACTIVITY for name in MOTONEURONS}}
-    outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY}
+    outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY,
+               "trust": Port(unit="1", range=(0.0, 1.0))}
     state = {"visits": 0.0, "error": 0.0, "trust": 1.0, "map_stance": Table("bins"),
              "map_swing": Table("bins"), "map_touchdown": Table("bins"),
              "map_liftoff": Table("bins"), "conf": Table("bins")}
@@ -313,7 +321,8 @@ class AdaptivePredictor(Block):
     @staticmethod
     def output(phase, trust, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins):
         i = int(phase / TWO_PI * bins) % int(bins)
-        return map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i] * trust
+        return (map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i] * trust,
+                trust)
 
     @staticmethod
     def update(visits, error, trust, phase, stance, swing, touchdown, liftoff, map_stance,

@@ -195,17 +195,24 @@ def test_adaptive_predictor_modes_agree_bit_for_bit():
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
 
 
-def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain():
-    """A periodic load of period T: omega goes to margin 2 pi / T by (1 - gain) per cycle."""
+@pytest.mark.parametrize("trust, expected_gain", [(None, 0.3), (0.0, 0.3), (1.0, 0.1),
+                                                   (0.5, 0.2)])
+def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain(trust, expected_gain):
+    """A periodic load of period T: omega goes to margin 2 pi / T by (1 - g) per cycle, with
+    g = gain + trust (trusted_gain - gain) (trust unconnected: 1, and trusted_gain = gain)."""
     from blocks.loader import Resolved
     from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
 
-    period, gain, margin, w0 = 0.8, 0.3, 1.1, 2 * math.pi
+    period, margin, w0 = 0.8, 1.1, 2 * math.pi
+    params = {"gain": 0.3, "margin": margin, "omega0": w0,
+              **({} if trust is None else {"trusted_gain": 0.1})}
     nodes = {"load": NodeSpec(type="sine", params={"amplitude": 10.0,
                                                    "frequency": 1.0 / period}),
-             "dut": NodeSpec(type="cpg.adaptive_phase",
-                             params={"gain": gain, "margin": margin, "omega0": w0})}
+             "dut": NodeSpec(type="cpg.adaptive_phase", params=params)}
     edges = [EdgeSpec(**{"from": "load.y", "to": "dut.grf"})]
+    if trust is not None:
+        nodes["trust"] = NodeSpec(type="constant", params={"value": trust})
+        edges.append(EdgeSpec(**{"from": "trust.y", "to": "dut.trust"}))
     from blocks import build
 
     graph = build(Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<test>"))
@@ -215,7 +222,7 @@ def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain():
         target = margin * TWO_PI / period
         k = np.arange(len(values))
         assert len(values) >= 8, mode
-        np.testing.assert_allclose(values, target + (w0 - target) * (1 - gain) ** k,
+        np.testing.assert_allclose(values, target + (w0 - target) * (1 - expected_gain) ** k,
                                    rtol=1e-6, err_msg=mode)
 
 

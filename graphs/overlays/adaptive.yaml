@@ -9,7 +9,10 @@ fits: ../hybrid/model11.yaml   # loaded by itself: that graph with this overlay
 nodes:
   cpg: null          # the file-driven oscillator and predictor give way (with their edges)
   predictor: null
-  rhythm: {type: cpg.adaptive_phase, lanes: legs}
+  # omega steps by 0.3 per cycle while the map is not trusted (a blank map, a changed
+  # condition) and by 0.1 once it is: each step's jitter then moves the rhythm less (seeds
+  # 0-2: noise 8.3 vs 9.5 ms, delay 3.8 vs 5.0, noise + delay 10.4 vs 12.3; clean 1.9 vs 1.3)
+  rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {trusted_gain: 0.1}}
   # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms, seeds
   # 0-4); sigma's ratio stays 0.95: 0.8 gained ~1 ms under noise but made the clean gait
   # irregular (8.0 vs 1.8 ms)
@@ -20,6 +23,7 @@ nodes:
             params: {bins: 64, rate: 0.02, tolerance: 0.02}}
 edges:
   - {from: plant.foot_force, to: rhythm.grf}
+  - {from: learned.trust, to: rhythm.trust}
   - {from: rhythm.phase, to: learned.phase}
   - {from: stance.psi, to: learned.stance}
   - {from: swing.psi, to: learned.swing}
