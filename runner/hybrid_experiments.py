@@ -35,8 +35,8 @@ LEARN_START = 10.0   # s: the maps and the passive tables skip the start-up
 # liftoffs, and three CPG phase wraps for the report). The slowest gait, the 12 ms delay's,
 # steps every 1.11 s: measured (seeds 100, 101), its FL's third wrap after 10 s comes at
 # 12.8 s in all three passive stages. At 12 s the experiment stopped after its first stage
-# (FL: one cycle); at 13 s every map and passive table was made, and 16 s ran through. 14 s
-# leaves about one step period of margin for a gait slower than today's.
+# (FL: one cycle); at 13 s every map and passive table was made; 14 s and 16 s ran through
+# (seeds 0). 14 s leaves about one step period of margin for a gait slower than today's.
 MIN_DURATION = 14.0
 
 
