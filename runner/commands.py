@@ -145,33 +145,40 @@ def touchdowns(run: Run) -> list[np.ndarray]:
     return [run.t[edges(run.contact[:, i])[0]] for i in range(4)]
 
 
-def figure_speed(run: Run, path: Path, title: str) -> None:
+def _speed_axes(height: float):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(8, 3.2))
-    ax.plot(run.t, run.speed_cmd, "k--", lw=1.2, label="commanded")
-    ax.plot(run.t, moving_speed(run, 1.0), lw=1.0, label="measured (1 s window)")
+    return plt.subplots(figsize=(8, height))
+
+
+def _save_speed_figure(fig, ax, path: Path, title: str, legend: str, legend_size: int) -> None:
+    """The speed figures' common finish: axes labels, title, legend, grid, file."""
+    import matplotlib.pyplot as plt
+
     ax.set_xlabel("t [s]")
     ax.set_ylabel("forward speed [m/s]")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc=legend, fontsize=legend_size)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
 
+def figure_speed(run: Run, path: Path, title: str) -> None:
+    fig, ax = _speed_axes(3.2)
+    ax.plot(run.t, run.speed_cmd, "k--", lw=1.2, label="commanded")
+    ax.plot(run.t, moving_speed(run, 1.0), lw=1.0, label="measured (1 s window)")
+    _save_speed_figure(fig, ax, path, title, "lower right", 8)
+
+
 def figure_feedback(closed: Run, opened: Run, path: Path, title: str,
                     width: float = 2.0) -> None:
     """The speed over the last ``width`` s against the command and its 10 % band, with the
     speed loop closed and open, and the odometry's estimate (closed loop)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 3.4))
+    fig, ax = _speed_axes(3.4)
     cmd = closed.speed_cmd
     ax.fill_between(closed.t, 0.9 * cmd, 1.1 * cmd, color="0.9", label="command +- 10 %")
     ax.plot(closed.t, cmd, "k--", lw=1.0, label="commanded")
@@ -185,14 +192,7 @@ def figure_feedback(closed: Run, opened: Run, path: Path, title: str,
                 label="odometry estimate (0.5 s)")
     ax.set_xlim(2.0, float(closed.t[-1]))
     ax.set_ylim(0.05, 0.18)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("forward speed [m/s]")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper left", fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save_speed_figure(fig, ax, path, title, "upper left", 7)
 
 
 def figure_gait(run: Run, path: Path, title: str, width: float = 3.0,
