@@ -314,20 +314,23 @@ class AdaptivePredictor(Block):
               **{name: ACTIVITY for name in MOTONEURONS}}
     outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY,
                "trust": Port(unit="1", range=(0.0, 1.0))}
-    state = {"visits": 0.0, "error": 0.0, "trust": 1.0, "map_stance": Table("bins"),
+    state = {"visits": 0.0, "error": 0.0, "map_stance": Table("bins"),
              "map_swing": Table("bins"), "map_touchdown": Table("bins"),
              "map_liftoff": Table("bins"), "conf": Table("bins")}
 
     @staticmethod
-    def output(phase, trust, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins):
+    def output(phase, error, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins,
+               tolerance):
         i = int(phase / TWO_PI * bins) % int(bins)
+        trust = 1.0
+        if tolerance > 0.0:
+            trust = min(max(2.0 - error / tolerance, 0.0), 1.0)
         return (map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i] * trust,
                 trust)
 
     @staticmethod
-    def update(visits, error, trust, phase, stance, swing, touchdown, liftoff, map_stance,
-               map_swing, map_touchdown, map_liftoff, conf, bins, rate, learn, tolerance, tau,
-               dt):
+    def update(visits, error, phase, stance, swing, touchdown, liftoff, map_stance, map_swing,
+               map_touchdown, map_liftoff, conf, bins, rate, learn, tau, dt):
         i = int(phase / TWO_PI * bins) % int(bins)
         e = 0.25 * ((stance - map_stance[i]) ** 2 + (swing - map_swing[i]) ** 2
                     + (touchdown - map_touchdown[i]) ** 2 + (liftoff - map_liftoff[i]) ** 2)
@@ -337,11 +340,7 @@ class AdaptivePredictor(Block):
         map_touchdown[i] = map_touchdown[i] + r * (touchdown - map_touchdown[i])
         map_liftoff[i] = map_liftoff[i] + r * (liftoff - map_liftoff[i])
         conf[i] = conf[i] + r * (1.0 - conf[i])
-        error_next = error + min(dt / tau, 1.0) * (e - error)
-        trust_next = 1.0
-        if tolerance > 0.0:
-            trust_next = min(max(2.0 - error_next / tolerance, 0.0), 1.0)
-        return visits + learn, error_next, trust_next
+        return visits + learn, error + min(dt / tau, 1.0) * (e - error)
 
 
 @register
