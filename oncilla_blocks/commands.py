@@ -96,9 +96,12 @@ class GaitGains(Block):
     leg in swing excite or inhibit its diagonal partner's liftoff, ``ipsi_exc`` its
     ipsilateral neighbour's, and ``ipsi_cancel`` cancels the ipsilateral inhibition of Fig. 5.4
     (1 = gone): excitation pulls a pair together, inhibition keeps it apart. The trot's
-    diagonal excitation is scaled by clip((fade_to - v) / (fade_to - fade_from), 0, 1), v the
-    speed command. ``scale`` is the stride factor command.speed_gains applies: the walk and
-    the pace cover less ground per hip sweep than the trot.
+    diagonal excitation is scaled by max(f, k), f = clip((fade_to - v) / (fade_to -
+    fade_from), 0, 1), v the speed command and k = ``floor`` (per lane in a graph: the
+    share of this leg's excitation the fade keeps; k = 0 is the plain fade, bit for bit, and
+    wherever f >= k the floor changes nothing). ``scale`` is the stride factor
+    command.speed_gains applies: the walk and the pace cover less ground per hip sweep than
+    the trot.
     """
 
     type_name = "command.gait_gains"
@@ -118,6 +121,11 @@ class GaitGains(Block):
                                  description="speed above which the excitation fades [m/s]")
         fade_to: float = Field(0.153, ge=0.0, le=0.5,
                                description="speed at which the excitation is gone [m/s]")
+        # the fade's harm is the fore-to-hind half (it pulls the hind legs ahead); the
+        # hind-to-fore half pulls a fore leg after a leading hind one, the other way, and
+        # without it 0.16 m/s under noise + delay stayed a diagonal-sequence walk (seed 3)
+        floor: float = Field(0.0, ge=0.0, le=1.0,
+                             description="share of the diagonal excitation the fade keeps")
         # graphs/commanded.yaml at 0.10 m/s: the walk made 0.0923 m/s clean where the trot
         # made 0.1014 (docs/RESULTS.md, "Descending commands")
         scale_walk: float = Field(1.08, ge=0.5, le=1.5, description="stride factor, walk")
@@ -133,12 +141,12 @@ class GaitGains(Block):
 
     @staticmethod
     def output(gait, speed, load_trot, load_walk, load_pace, exc_trot, inh_walk, inh_pace,
-               ipsi_pace, fade_from, fade_to, scale_walk, scale_pace):
+               ipsi_pace, fade_from, fade_to, floor, scale_walk, scale_pace):
         a = min(1.0, max(0.0, gait))
         b = min(1.0, max(0.0, gait - 1.0))
         fade = min(1.0, max(0.0, (fade_to - speed) / max(fade_to - fade_from, 1e-9)))
         return (load_trot + a * (load_walk - load_trot) + b * (load_pace - load_walk),
-                exc_trot * (1.0 - a) * fade,
+                exc_trot * (1.0 - a) * max(fade, floor),
                 a * inh_walk + b * (inh_pace - inh_walk),
                 b * ipsi_pace,
                 b,

@@ -46,23 +46,43 @@ def test_omega_gain_follows_the_step_period(g, mode):
     assert out["omega_gain"][0] == pytest.approx((a + b) / (a / g + b), rel=1e-12)
 
 
+GAIT_P = {"load_trot": 1.0, "load_walk": 0.0, "load_pace": 1.0, "exc_trot": 0.15,
+          "inh_walk": 0.4, "inh_pace": 1.0, "ipsi_pace": 0.3, "fade_from": 0.123,
+          "fade_to": 0.153, "scale_walk": 1.08, "scale_pace": 1.15}
+
+
 @pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("floor", [0.0, 0.33, 1.0])
 @pytest.mark.parametrize("code,speed", [(0.0, 0.1), (1.0, 0.13), (0.25, 0.14), (-1.0, 0.05),
-                                        (1.5, 0.1), (2.0, 0.2), (3.0, 0.1)])
-def test_gait_gains_are_piecewise_linear_through_the_gaits(code, speed, mode):
+                                        (1.5, 0.1), (2.0, 0.2), (3.0, 0.1), (0.0, 0.16)])
+def test_gait_gains_are_piecewise_linear_through_the_gaits(code, speed, floor, mode):
+    """Beyond the thesis: each gain linear in the code between the gaits; the trot's diagonal
+    excitation times max(f, floor), f the fade clip((0.153 - v) / 0.03, 0, 1)."""
     gaits = {"trot": (1.0, 0.15, 0.0, 0.0, 0.0, 1.0), "walk": (0.0, 0.0, 0.4, 0.0, 0.0, 1.08),
              "pace": (1.0, 0.0, 1.0, 0.3, 1.0, 1.15)}   # load, exc, inh, ipsi, cancel, scale
-    p = {"load_trot": 1.0, "load_walk": 0.0, "load_pace": 1.0, "exc_trot": 0.15,
-         "inh_walk": 0.4, "inh_pace": 1.0, "ipsi_pace": 0.3, "fade_from": 0.123,
-         "fade_to": 0.153, "scale_walk": 1.08, "scale_pace": 1.15}
-    out = run_block("command.gait_gains", p, {"gait": code, "speed": speed}, mode=mode)
+    out = run_block("command.gait_gains", {**GAIT_P, "floor": floor},
+                    {"gait": code, "speed": speed}, mode=mode)
     c = min(2.0, max(0.0, code))
     lo, hi, f = (("trot", "walk", c) if c <= 1.0 else ("walk", "pace", c - 1.0))
     want = [x + f * (y - x) for x, y in zip(gaits[lo], gaits[hi], strict=True)]
-    want[1] *= min(1.0, max(0.0, (0.153 - speed) / 0.03))
+    want[1] *= max(min(1.0, max(0.0, (0.153 - speed) / 0.03)), floor)
     got = [out[k][0] for k in ("load", "diag_exc", "diag_inh", "ipsi_exc", "ipsi_cancel",
                                "scale")]
     assert got == pytest.approx(want, abs=1e-15)
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("speed", [0.06, 0.1234, 0.14, 0.1431, 0.16])
+def test_gait_gains_floor_changes_nothing_where_the_fade_is_above_it(speed, mode):
+    """floor 0 is the plain fade bit for bit; so is floor 0.33 wherever the fade f >= 0.33
+    (v <= 0.1431 m/s: the nominal command 0.1234 and every slower one); above, 0.33 of it."""
+    f = min(1.0, max(0.0, (0.153 - speed) / (0.153 - 0.123)))
+    ins = {"gait": 0.0, "speed": speed}
+    plain = run_block("command.gait_gains", GAIT_P, ins, mode=mode)["diag_exc"][0]
+    assert plain == 0.15 * (1.0 - 0.0) * f
+    floored = run_block("command.gait_gains", {**GAIT_P, "floor": 0.33}, ins,
+                        mode=mode)["diag_exc"][0]
+    assert floored == (plain if f >= 0.33 else 0.15 * 0.33)
 
 
 @pytest.mark.parametrize("mode", MODES)
@@ -174,6 +194,17 @@ def test_speed_steps_and_a_gait_switch_are_followed():
     assert gait_over(run, 11, 16)[0] in ("trot", "walking trot")
     assert gait_over(run, 21, 28)[0] == "lateral-sequence walk"
     assert speed_over(run, 21, 28) == pytest.approx(0.10, rel=0.1)
+
+
+def test_fast_trot_under_noise_and_delay_is_a_trot():
+    """0.16 m/s under noise + delay, seed 3: with the fade floored at 0.33 on the fore legs
+    (their diagonal hind partner's pull) a walking trot over t = 10-30 s, where the plain
+    fade walked a diagonal-sequence walk from the start-up (docs/RESULTS.md)."""
+    run = simulate(COMMANDED, ["speed.values=[0.16]"], 30.0, seed=3, noise=0.05,
+                   sensor_delay="12ms")
+    assert run.status == "completed"
+    assert gait_over(run, 10, 30)[0] in ("trot", "walking trot")
+    assert speed_over(run, 10, 30) == pytest.approx(0.16, rel=0.1)
 
 
 def test_bad_command_text_is_one_line_exit_2(capsys):

@@ -21,8 +21,15 @@ nodes:
   speed_gains: {type: command.speed_gains}
   odometry: {type: command.leg_odometry, lanes: legs, params: {theta0: $hip0, knee0: $knee0}}
   speed_feedback: {type: command.speed_feedback}
-  gait_gains:  {type: command.gait_gains, params: {exc_trot: 0.15, inh_walk: 0.4,
-                                            inh_pace: 1.0, ipsi_pace: 0.3}}
+  # per leg for the fade's floor: a fast trot's fore legs keep a third of their diagonal
+  # hind partner's pull (a leading hind leg drags its fore one after it), the hind legs'
+  # fades out (it drew them ahead into a diagonal-sequence walk). 0.16 m/s under noise +
+  # delay, seeds 0-19, runs not a trot in every 2.5 s window of t = 10-30 s: fore floor 0: 6,
+  # 0.33: 2, 0.5: 3, 1.0: 3 (docs/RESULTS.md). Below 0.143 m/s (fade >= 0.33) bit for bit
+  # as without it. The other gains are the same in every lane.
+  gait_gains:  {type: command.gait_gains, lanes: legs,
+                params: {exc_trot: 0.15, inh_walk: 0.4, inh_pace: 1.0, ipsi_pace: 0.3,
+                         floor: {fore: 0.33, hind: 0.0}}}
   # the load pathway into liftoff, gated by the gait (k = 1 is experiment A's product)
   pep_unloaded: null
   unloading: {type: command.gated_unloading, lanes: legs}
@@ -49,7 +56,7 @@ edges:
   - {from: speed_gains.stance, to: hip.stance_gain}
   - {from: speed_gains.swing, to: hip.swing_gain}
   - {from: speed.y, to: gait_gains.speed}
-  - {from: gait_gains.scale, to: speed_gains.scale}
+  - {from: gait_gains.scale, to: speed_gains.scale, map: from_FL}   # one leg's copy
   - {from: gait.y, to: gait_gains.gait}
   - {from: mu_pep.mu, to: unloading.pep}
   - {from: mu_load.mu, to: unloading.load}
