@@ -223,9 +223,9 @@ class AdaptivePhase(Block):
     after the first, with
     the step period T since the last onset (0.2 .. 3 s), omega <- omega + g (margin 2 pi / T
     - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
-    (1 - g) per cycle, g = gain + trust (trusted_gain - gain): an optional ``trust`` input (an
-    adaptive map's, default 1) lets omega follow fast while the map is not trusted and steady
-    once it is. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
+    (1 - g) per cycle, g = gain + settled (settled_gain - gain): an optional ``settled`` input
+    (an adaptive map's, default 0) lets omega follow the cadence while the map learns and hold
+    once the map has settled. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
     of GRF in stance, rate ``load_rate`` per step), as `blocks learn-predictor` sets it from a
     passive run. No passive run or predictor file is needed.
     """
@@ -237,8 +237,8 @@ class AdaptivePhase(Block):
         omega0: float = Field(2.0 * math.pi, gt=0.0, description="start rate [rad/s]")
         margin: float = Field(1.1, gt=0.0, le=3.0, description="omega = margin 2 pi / T")
         gain: float = Field(0.3, ge=0.0, le=1.0, description="omega's step per cycle")
-        trusted_gain: float = Field(0.3, ge=0.0, le=1.0,
-                                    description="omega's step per cycle at trust 1")
+        settled_gain: float = Field(0.3, ge=0.0, le=1.0,
+                                    description="omega's step per cycle once settled")
         ratio: float = Field(0.95, ge=0.0, le=2.0, description="sigma = ratio omega / load")
         # sensor noise (5 % is 1.5 N) and contact chatter must not count as steps
         threshold: float = Field(6.0, ge=0.0, description="stance onset: GRF above this [N]")
@@ -250,8 +250,8 @@ class AdaptivePhase(Block):
         start: float = Field(0.0, ge=0.0, description="time the oscillator starts [s]")
 
     inputs = {"grf": Port(unit="N", range=(0.0, 30.0), doc="foot-pad force of the leg"),
-              "trust": Port(unit="1", range=(0.0, 1.0), default=1.0,
-                            doc="the map's trust: omega steps by trusted_gain once trusted")}
+              "settled": Port(unit="1", range=(0.0, 1.0), default=0.0,
+                              doc="the map has settled: omega steps by settled_gain")}
     outputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
                "omega": Port(unit="rad/s", range=(0.0, 30.0), private=True)}
     state = {"phi": 0.0, "w": "omega0", "t_last": -1.0, "unloaded": 0.0, "load": "load0"}
@@ -261,7 +261,7 @@ class AdaptivePhase(Block):
         return phi, w
 
     @staticmethod
-    def update(phi, w, t_last, unloaded, load, grf, trust, margin, gain, trusted_gain, ratio,
+    def update(phi, w, t_last, unloaded, load, grf, settled, margin, gain, settled_gain, ratio,
                threshold, release, min_swing, load_rate, start, t, dt):
         on = 1.0 if grf > threshold else 0.0
         onset = on * (unloaded >= min_swing) * (unloaded > 0.0)
@@ -269,7 +269,7 @@ class AdaptivePhase(Block):
         evidence = min(max(evidence, 0.0), 2.0 * min_swing + dt) * (1.0 - onset)
         period = t - t_last
         valid = onset * (t_last >= 0.0) * (period > 0.2) * (period < 3.0)
-        g = gain + trust * (trusted_gain - gain)
+        g = gain + settled * (settled_gain - gain)
         w_next = w + valid * g * (margin * TWO_PI / max(period, 1e-3) - w)
         sigma = ratio * w / max(load, 1e-3)
         rate = (w - sigma * grf * math.cos(phi)) * (t >= start)
@@ -294,8 +294,14 @@ class AdaptivePredictor(Block):
     filtered with time constant ``tau`` (E <- E + dt / tau (e - E)), scales the confidence by
     trust = clip(2 - E / tolerance, 0, 1): 1 while the map predicts within tolerance, 0 at twice
     it. A map the walk no longer matches (a blank map, a condition that changed) hands the leg
-    back to the reflexes it learns from until it matches again. Outputs: the map at the
-    current bin and its confidence.
+    back to the reflexes it learns from until it matches again.
+
+    Consolidation (``consolidate`` > 0): once the map has been trusted (trust 1) for
+    ``consolidate`` seconds without a break, it has settled: learning stops (the map is then a
+    fixed predictor, which the walk no longer co-adapts with) and the ``settled`` output is 1;
+    the prediction error is still filtered, and the first step the map is not fully trusted
+    restarts the clock and the learning. Outputs: the map at the current bin, its confidence,
+    the trust and settled.
     """
 
     type_name = "cpg.adaptive_predictor"
@@ -309,38 +315,52 @@ class AdaptivePredictor(Block):
         tolerance: float = Field(0.0, ge=0.0, le=1.0,
                                  description="trusted prediction error (0: always trusted)")
         tau: float = Field(1.0, gt=0.0, description="prediction error filter [s]")
+        consolidate: float = Field(0.0, ge=0.0,
+                                   description="trusted this long, learning stops (0: never) [s]")
 
     inputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
               **{name: ACTIVITY for name in MOTONEURONS}}
     outputs = {**{name: ACTIVITY for name in MOTONEURONS}, "confidence": ACTIVITY,
-               "trust": Port(unit="1", range=(0.0, 1.0))}
-    state = {"visits": 0.0, "error": 0.0, "map_stance": Table("bins"),
+               "trust": Port(unit="1", range=(0.0, 1.0)),
+               "settled": Port(unit="1", range=(0.0, 1.0))}
+    state = {"visits": 0.0, "error": 0.0, "trusted_for": 0.0, "map_stance": Table("bins"),
              "map_swing": Table("bins"), "map_touchdown": Table("bins"),
              "map_liftoff": Table("bins"), "conf": Table("bins")}
 
     @staticmethod
-    def output(phase, error, map_stance, map_swing, map_touchdown, map_liftoff, conf, bins,
-               tolerance):
+    def output(phase, error, trusted_for, map_stance, map_swing, map_touchdown, map_liftoff,
+               conf, bins, tolerance, consolidate):
         i = int(phase / TWO_PI * bins) % int(bins)
         trust = 1.0
         if tolerance > 0.0:
             trust = min(max(2.0 - error / tolerance, 0.0), 1.0)
+        settled = 0.0
+        if consolidate > 0.0:
+            settled = 1.0 if trusted_for >= consolidate else 0.0
         return (map_stance[i], map_swing[i], map_touchdown[i], map_liftoff[i], conf[i] * trust,
-                trust)
+                trust, settled)
 
     @staticmethod
-    def update(visits, error, phase, stance, swing, touchdown, liftoff, map_stance, map_swing,
-               map_touchdown, map_liftoff, conf, bins, rate, learn, tau, dt):
+    def update(visits, error, trusted_for, phase, stance, swing, touchdown, liftoff, map_stance,
+               map_swing, map_touchdown, map_liftoff, conf, bins, rate, learn, tau, tolerance,
+               consolidate, dt):
         i = int(phase / TWO_PI * bins) % int(bins)
+        trust = 1.0
+        if tolerance > 0.0:
+            trust = min(max(2.0 - error / tolerance, 0.0), 1.0)
+        plastic = learn
+        if consolidate > 0.0:
+            plastic = learn if trusted_for < consolidate else 0.0
         e = 0.25 * ((stance - map_stance[i]) ** 2 + (swing - map_swing[i]) ** 2
                     + (touchdown - map_touchdown[i]) ** 2 + (liftoff - map_liftoff[i]) ** 2)
-        r = rate * learn
+        r = rate * plastic
         map_stance[i] = map_stance[i] + r * (stance - map_stance[i])
         map_swing[i] = map_swing[i] + r * (swing - map_swing[i])
         map_touchdown[i] = map_touchdown[i] + r * (touchdown - map_touchdown[i])
         map_liftoff[i] = map_liftoff[i] + r * (liftoff - map_liftoff[i])
         conf[i] = conf[i] + r * (1.0 - conf[i])
-        return visits + learn, error + min(dt / tau, 1.0) * (e - error)
+        return (visits + plastic, error + min(dt / tau, 1.0) * (e - error),
+                (trusted_for + dt) * (trust >= 1.0))
 
 
 @register

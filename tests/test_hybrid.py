@@ -187,6 +187,51 @@ def test_adaptive_predictor_trust_follows_the_filtered_prediction_error():
     assert np.all(plain["confidence"][1:] == 1.0)
 
 
+def test_adaptive_predictor_consolidates_after_trusted_time_and_relearns_when_distrusted():
+    """Trusted (trust 1) for ``consolidate`` s without a break, the map stops learning and
+    settled is 1; the target then changes: the map holds until the rising error breaks the
+    trust, which restarts the clock and the learning. Checked step by step against the rule
+    of the docstring (rate 1: a learning step copies the target)."""
+    from blocks import build
+    from blocks.loader import Resolved
+    from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
+
+    dt, tau, tol, hold, change, steps = 1e-3, 0.01, 0.005, 0.005, 0.0405, 80
+    params = {"bins": 8, "rate": 1.0, "tolerance": tol, "tau": tau, "consolidate": hold}
+    nodes = {"dut": NodeSpec(type="cpg.adaptive_predictor", params=params),
+             "phase": NodeSpec(type="constant", params={"value": 1.0}),
+             "zero": NodeSpec(type="constant", params={"value": 0.0}),
+             "target": NodeSpec(type="schedule", params={"times": [0.0, change],
+                                                         "values": [1.0, 0.0]})}
+    edges = [EdgeSpec(**{"from": "phase.y", "to": "dut.phase"}),
+             EdgeSpec(**{"from": "target.y", "to": "dut.stance"}),
+             *(EdgeSpec(**{"from": "zero.y", "to": f"dut.{name}"})
+               for name in ("swing", "touchdown", "liftoff"))]
+    graph = build(Resolved(spec=GraphSpec(dt=dt, nodes=nodes, edges=edges), file="<test>"))
+    for mode in ("compiled", "interpreted"):
+        out = Simulator(graph, mode=mode, record=["dut.*"]).run(steps * dt).traces
+        learned, error, trusted_for = 0.0, 0.0, 0.0
+        want_map, want_settled = [], []
+        for k in range(steps):
+            target = 1.0 if k * dt < change else 0.0
+            trust = min(max(2.0 - error / tol, 0.0), 1.0)
+            settled = trusted_for >= hold
+            want_map.append(learned)
+            want_settled.append(float(settled))
+            e = 0.25 * (target - learned) ** 2
+            if not settled:
+                learned = target
+            error += dt / tau * (e - error)
+            trusted_for = (trusted_for + dt) if trust >= 1.0 else 0.0
+        np.testing.assert_allclose(out["dut.stance"], want_map, err_msg=mode)
+        np.testing.assert_array_equal(out["dut.settled"], want_settled, err_msg=mode)
+    settled_at = want_settled.index(1.0)
+    assert settled_at * dt < change                          # it settled on the first target
+    assert want_map[int(change / dt) + 1] == 1.0             # settled: the change is not learned
+    assert 0.0 in want_settled[int(change / dt):]            # distrusted after the change,
+    assert want_map[-1] == 0.0                               # it relearned
+
+
 def test_adaptive_predictor_modes_agree_bit_for_bit():
     targets = {"stance": 0.7, "swing": 0.2, "touchdown": 0.4, "liftoff": 0.9}
     a = _adaptive(30, 4.0, targets, 0.07)
@@ -195,24 +240,23 @@ def test_adaptive_predictor_modes_agree_bit_for_bit():
         np.testing.assert_array_equal(a[key], b[key], err_msg=key)
 
 
-@pytest.mark.parametrize("trust, expected_gain", [(None, 0.3), (0.0, 0.3), (1.0, 0.1),
-                                                   (0.5, 0.2)])
-def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain(trust, expected_gain):
+@pytest.mark.parametrize("settled, expected_gain", [(None, 0.3), (0.0, 0.3), (1.0, 0.1),
+                                                     (0.5, 0.2)])
+def test_adaptive_phase_omega_locks_to_the_step_period_at_its_gain(settled, expected_gain):
     """A periodic load of period T: omega goes to margin 2 pi / T by (1 - g) per cycle, with
-    g = gain + trust (trusted_gain - gain) (trust unconnected: 1, and trusted_gain = gain)."""
+    g = gain + settled (settled_gain - gain) (settled unconnected: 0)."""
     from blocks.loader import Resolved
     from blocks.spec import EdgeSpec, GraphSpec, NodeSpec
 
     period, margin, w0 = 0.8, 1.1, 2 * math.pi
-    params = {"gain": 0.3, "margin": margin, "omega0": w0,
-              **({} if trust is None else {"trusted_gain": 0.1})}
+    params = {"gain": 0.3, "margin": margin, "omega0": w0, "settled_gain": 0.1}
     nodes = {"load": NodeSpec(type="sine", params={"amplitude": 10.0,
                                                    "frequency": 1.0 / period}),
              "dut": NodeSpec(type="cpg.adaptive_phase", params=params)}
     edges = [EdgeSpec(**{"from": "load.y", "to": "dut.grf"})]
-    if trust is not None:
-        nodes["trust"] = NodeSpec(type="constant", params={"value": trust})
-        edges.append(EdgeSpec(**{"from": "trust.y", "to": "dut.trust"}))
+    if settled is not None:
+        nodes["settled"] = NodeSpec(type="constant", params={"value": settled})
+        edges.append(EdgeSpec(**{"from": "settled.y", "to": "dut.settled"}))
     from blocks import build
 
     graph = build(Resolved(spec=GraphSpec(nodes=nodes, edges=edges), file="<test>"))

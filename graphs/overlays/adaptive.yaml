@@ -9,21 +9,25 @@ fits: ../hybrid/model11.yaml   # loaded by itself: that graph with this overlay
 nodes:
   cpg: null          # the file-driven oscillator and predictor give way (with their edges)
   predictor: null
-  # omega steps by 0.3 per cycle while the map is not trusted (a blank map, a changed
-  # condition) and by 0.1 once it is: each step's jitter then moves the rhythm less (seeds
-  # 0-2: noise 8.3 vs 9.5 ms, delay 3.8 vs 5.0, noise + delay 10.4 vs 12.3; clean 1.9 vs 1.3)
-  rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {trusted_gain: 0.1}}
+  # omega follows the cadence (a step of 0.5 per cycle) while the map learns and holds once the
+  # map has settled: a rhythm that keeps adapting co-adapts with the walk and drifts for ~20 s
+  # (clean 20-60 s: 1.9 ms with a trusted step of 0.1, 0.6 ms holding; seed 0)
+  rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {gain: 0.5, settled_gain: 0.0}}
   # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms, seeds
   # 0-4); sigma's ratio stays 0.95: 0.8 gained ~1 ms under noise but made the clean gait
   # irregular (8.0 vs 1.8 ms)
   # tolerance 0.02: the filtered squared prediction error under steady noise is 0.006-0.011,
   # after a change of condition 0.04-0.06; above it the leg goes back to its reflexes while
   # the map relearns (clean -> noise re-settles in 9 s instead of 20, seeds 0-2)
+  # consolidate 10: trusted for 10 s, the map stops learning until it is distrusted (clean and
+  # delay 1.9 and 3.8 ms always learning, 0.6 and 0.8 consolidated; with omega's gain at 0.3,
+  # 10 s gave 0.7 and 1.0, 5 s 0.9 and 1.1, 15 s 0.9 and 1.3, 20 s 1.1 and 3.5, settling
+  # inside the 20-60 s window; seed 0)
   learned: {type: cpg.adaptive_predictor, lanes: legs,
-            params: {bins: 64, rate: 0.02, tolerance: 0.02}}
+            params: {bins: 64, rate: 0.02, tolerance: 0.02, consolidate: 10}}
 edges:
   - {from: plant.foot_force, to: rhythm.grf}
-  - {from: learned.trust, to: rhythm.trust}
+  - {from: learned.settled, to: rhythm.settled}
   - {from: rhythm.phase, to: learned.phase}
   - {from: stance.psi, to: learned.stance}
   - {from: swing.psi, to: learned.swing}
