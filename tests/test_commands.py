@@ -207,6 +207,18 @@ def test_fast_trot_under_noise_and_delay_is_a_trot():
     assert speed_over(run, 10, 30) == pytest.approx(0.16, rel=0.1)
 
 
+def test_adaptive_commanded_hybrid_learns_its_map_at_the_commanded_speed():
+    """The adaptive hybrid (no predictor file) at 0.16 m/s under noise + delay: the map is
+    learned at that speed and the rhythm follows it, a walking trot at the command (where the
+    static map, learned at the nominal speed, paces; docs/RESULTS.md)."""
+    graph = str(ROOT / "graphs" / "hybrid" / "commanded_adaptive.yaml")
+    run = simulate(graph, ["speed.values=[0.16]"], 30.0, seed=0, noise=0.05,
+                   sensor_delay="12ms")
+    assert run.status == "completed"
+    assert gait_over(run, 10, 30)[0] in ("trot", "walking trot")
+    assert speed_over(run, 10, 30) == pytest.approx(0.16, rel=0.1)
+
+
 def test_bad_command_text_is_one_line_exit_2(capsys):
     code = main(["run", COMMANDED, "--duration", "1", "--no-report",
                  "--set", "speed.values=[0.08,0.14]"])
@@ -216,7 +228,7 @@ def test_bad_command_text_is_one_line_exit_2(capsys):
 
 
 def test_commanded_graphs_validate():
-    for name in ("commanded.yaml", "hybrid/commanded.yaml"):
+    for name in ("commanded.yaml", "hybrid/commanded.yaml", "hybrid/commanded_adaptive.yaml"):
         assert main(["validate", str(ROOT / "graphs" / name)]) == 0
 
 

@@ -184,3 +184,12 @@ def test_an_edited_graph_file_gives_new_job_keys(tmp_path):
     assert first == [j.key for j in load_study(study).jobs()]
     base.write_text(base.read_text().replace("threshold: 8.0", "threshold: 8.5"))
     assert [j.key for j in load_study(study).jobs()] != first
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "studies").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_every_shipped_study_loads_with_its_jobs(path):
+    """Each study of studies/ parses, its graphs and overlays exist and its sets name real
+    parameters (checked by load_study), and it has jobs to run."""
+    study = load_study(path)
+    assert study.jobs()
