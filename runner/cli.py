@@ -604,6 +604,15 @@ def _main(argv: list[str] | None) -> int:
         return _boundary(args, exc)
 
 
+def run_script(main_fn, argv: list[str] | None = None) -> int:
+    """``main_fn(argv)`` of a ``python -m runner.X`` script behind the same boundary as the
+    ``blocks`` command: one line for a user mistake (exit 2), quiet on a closed pipe."""
+    try:
+        return main_fn(argv)
+    except BaseException as exc:  # noqa: BLE001 - the one boundary of the script
+        return _boundary(argparse.Namespace(command=""), exc)
+
+
 def _boundary(args, exc: BaseException) -> int:
     """One line per user mistake (exit 2); a traceback only for a bug in blocks (exit 1)."""
     interrupt = _interrupt_in(exc)

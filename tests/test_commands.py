@@ -351,3 +351,25 @@ def test_speed_loop_removes_the_noise_bias():
     assert run.status == "completed"
     assert speed_over(run, 6, 10) == pytest.approx(0.08, rel=0.04)
     assert speed_over(run, 13, 18) == pytest.approx(0.14, rel=0.04)
+
+
+def test_commands_script_is_quiet_on_a_closed_pipe_and_one_line_on_a_missing_file(tmp_path):
+    """`python -m runner.commands table ... | head`: the reader leaving is no error; a
+    missing results file is one line, exit 2 (the `blocks` command's boundary)."""
+    import subprocess
+    import sys
+
+    csv = tmp_path / "results.csv"
+    csv.write_text("condition,speed,seed,speed_mps,fell,gait,lag.FL-FR,lag.FL-HL,lag.FL-HR\n"
+                   + "".join(f"clean,0.10,{s},0.1,0,walking trot,0.5,0.5,0.0\n"
+                             for s in range(3)))
+    script = [sys.executable, "-m", "runner.commands", "table"]
+    proc = subprocess.Popen([*script, str(csv)], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    proc.stdout.close()            # the reader is gone before the script prints
+    err = proc.stderr.read().decode()
+    assert proc.wait() == 0 and "Traceback" not in err, err
+    done = subprocess.run([*script, str(tmp_path / "none.csv")], cwd=ROOT,
+                          capture_output=True, text=True)
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1 and "none.csv" in lines[0], done.stderr
