@@ -22,6 +22,7 @@ class RunProfile:
     # the standard traces its analysis reads: name -> columns (1: a plain series); a run
     # folder is checked for them (shapes, numbers) before it is analysed
     analysed_traces: dict[str, int] = {}
+    summary: tuple[str, ...] = ("status",)   # the metrics `blocks analyze` prints
 
     def records(self, graph, nid: str) -> list[str]:
         return [f"{nid}.*"]

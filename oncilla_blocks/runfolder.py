@@ -42,6 +42,8 @@ ANALYSED = {"t": 1, "trunk_pos": 3, "trunk_rpy": 3, "trunk_acc": 3, "trunk_gyro"
             "foot_force": len(LEGS), "hip": len(LEGS), "knee": len(LEGS)}
 # the scalar metrics `blocks compare` lists after the per-leg ones
 COMPARED = ("disp", "harm", "stab", "reward", "speed_mps")
+# the metrics `blocks analyze` prints
+SUMMARY = ("status", "speed_mps", "gait", "disp", "stab", "harm", "reward")
 
 
 def role_traces(traces: dict[str, np.ndarray], roles: dict[str, str]) -> dict[str, np.ndarray]:
@@ -57,6 +59,7 @@ class OncillaProfile(RunProfile):
     analysed_traces = ANALYSED
     lanes = LEGS          # the keys of metrics.json's per-leg 'legs'
     compared = COMPARED
+    summary = SUMMARY
 
     def records(self, graph, nid: str) -> list[str]:
         return [f"{nid}.*", *graph.resolved.spec.roles.values()]

@@ -254,11 +254,11 @@ def _window(text: str | None) -> tuple[float, float | None] | None:
 
 
 def _cmd_analyze(args) -> int:
-    from .analyze import analyze_run
+    from .analyze import analyze_run, check_run_folder, run_profile
 
     m = analyze_run(args.run_dir, _window(args.window))
-    print(json.dumps({k: m[k] for k in ("status", "speed_mps", "gait", "disp", "stab", "harm",
-                                        "reward")}, indent=1))
+    profile = run_profile(check_run_folder(args.run_dir))   # analyze_run has checked it
+    print(json.dumps({k: m[k] for k in profile.summary if k in m}, indent=1))
     return 0
 
 

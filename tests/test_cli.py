@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from oncilla_blocks.runfolder import SUMMARY
 from runner.cli import main
 
 
@@ -47,7 +48,7 @@ def test_list_shows_ports_and_params(capsys):
     assert "exc" in out and "synapse" in out and "param tau" in out
 
 
-def test_reflex_run_folder_meets_the_contract(tmp_path):
+def test_reflex_run_folder_meets_the_contract(tmp_path, capsys):
     """A short closed loop on the real plant: it walks forward and the folder is complete."""
     out = tmp_path / "reflex"
     assert main(["run", "graphs/reflex.yaml", "--duration", "6", "--out", str(out),
@@ -69,8 +70,11 @@ def test_reflex_run_folder_meets_the_contract(tmp_path):
     for name in ("report.md", "report.html", "figures/stepping_sequence.png",
                  "figures/stepping_sequence.svg", "figures/body_attitude.png"):
         assert (out / name).exists(), name
+    capsys.readouterr()
     assert main(["analyze", str(out), "--window", "2:6"]) == 0
+    printed = json.loads(capsys.readouterr().out)   # the profile's summary, in its order
     again = json.loads((out / "metrics.json").read_text())
+    assert printed == {k: again[k] for k in SUMMARY} and list(printed) == list(SUMMARY)
     assert again["details"]["window_s"][0] == pytest.approx(2.0)
     assert main(["compare", str(out), str(out), "--thesis", "7.2A", "-o",
                  str(tmp_path / "cmp.md")]) == 0
