@@ -111,6 +111,11 @@ class StumblingReflex(Block):
     * step over: a memory m' = max(c, m exp(-dt / tau)), cleared in stance (s <= 1/2), carries
       the withdrawn leg forward once the touch ends, -w lambda_O m (1 - mu_DC) s
       sin(theta_h - Theta_SO), past the AEP that would put the foot down before the obstacle.
+
+    Roll gate (``roll_gate`` Theta_R > 0, with the optional ``roll`` input): the boost is
+    scaled by clip(2 - |roll| / Theta_R, 0, 1), full up to Theta_R and none from 2 Theta_R.
+    A dorsum touch while the trunk rolls is the downhill foot pressed against a side slope,
+    not an obstacle to step over, and the boost's withdrawal of that leg tips the robot over.
     """
 
     type_name = "reflex.stumbling"
@@ -128,15 +133,19 @@ class StumblingReflex(Block):
         over_target: float = Field(25.0, description="Theta_SO, where the step over carries "
                                    "the hip [deg]")
         tau: float = Field(0.1, gt=0.0, description="decay of the touch's memory m [s]")
+        roll_gate: float = Field(0.0, ge=0.0, le=30.0, description="Theta_R, the boost fades "
+                                 "out from this |roll| to twice it (0 = no gate) [deg]")
 
     inputs = {"hip": DEG_PORT, "knee": KNEE_PORT, "dorsum": ACTIVITY,
-              "swing": Port(unit="1", range=(0.0, 1.0), doc="1 in swing (1 - mu_GC)")}
+              "swing": Port(unit="1", range=(0.0, 1.0), doc="1 in swing (1 - mu_GC)"),
+              "roll": Port(unit="deg", range=(-10.0, 10.0), default=0.0,
+                           doc="body roll, gates the boost (roll_gate)")}
     outputs = {"hip_rate": RATE, "knee_rate": RATE}
     state = {"m": 0.0}
 
     @staticmethod
-    def output(m, hip, knee, dorsum, swing, w, rate, hip_target, knee_target, boost, over_rate,
-               over_target):
+    def output(m, hip, knee, dorsum, swing, roll, w, rate, hip_target, knee_target, boost,
+               over_rate, over_target, roll_gate):
         g = w * rate * dorsum * swing
         # sensor noise alone leaves mu_DC < 1e-6, so c, m and both added terms stay exactly 0
         # wherever nothing touches the dorsum: such runs do not move a bit
@@ -144,8 +153,11 @@ class StumblingReflex(Block):
         sh = math.sin(math.radians(hip - hip_target))
         sk = math.sin(math.radians(knee - knee_target))
         over = w * over_rate * m * (1.0 - dorsum) * swing
-        return (-g * sh - w * boost * c * sh - over * math.sin(math.radians(hip - over_target)),
-                -g * sk - w * boost * max(c, m * swing) * sk)
+        b = w * boost
+        if roll_gate > 0.0:
+            b = b * min(max(2.0 - abs(roll) / roll_gate, 0.0), 1.0)
+        return (-g * sh - b * c * sh - over * math.sin(math.radians(hip - over_target)),
+                -g * sk - b * max(c, m * swing) * sk)
 
     @staticmethod
     def update(m, dorsum, swing, tau, dt):

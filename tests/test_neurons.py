@@ -99,6 +99,24 @@ def test_stumbling_boost_adds_to_both_attractors_for_a_clear_touch_only(mode):
 
 
 @pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("roll, factor", [(0.0, 1.0), (-4.0, 1.0), (6.0, 0.5), (-7.0, 0.25),
+                                          (8.0, 0.0), (12.0, 0.0)])
+def test_stumbling_boost_is_gated_by_roll(roll, factor, mode):
+    """Beyond the thesis: with roll_gate Theta_R the boost is scaled by clip(2 - |roll| /
+    Theta_R, 0, 1) (Theta_R = 4: full to 4 deg, none from 8); eqs 5.6-5.7's part is not."""
+    p = {"rate": 1000.0, "hip_target": -10.0, "knee_target": 95.0, "boost": 600.0,
+         "roll_gate": 4.0}
+    u = {"hip": 20.0, "knee": 70.0, "swing": 1.0, "dorsum": 0.75, "roll": roll}
+    out = run_block("reflex.stumbling", p, u, steps=3, mode=mode)
+    g = 1000.0 * 0.75 + factor * 600.0 * 0.5
+    assert np.allclose(out["hip_rate"], -g * math.sin(math.radians(30.0)), rtol=1e-12)
+    assert np.allclose(out["knee_rate"], g * math.sin(math.radians(25.0)), rtol=1e-12)
+    ungated = run_block("reflex.stumbling", {**p, "roll_gate": 0.0}, u, steps=3, mode=mode)
+    full = 1000.0 * 0.75 + 600.0 * 0.5
+    assert np.allclose(ungated["hip_rate"], -full * math.sin(math.radians(30.0)), rtol=1e-12)
+
+
+@pytest.mark.parametrize("mode", MODES)
 def test_stumbling_step_over_follows_a_touch_decays_and_clears_in_stance(mode):
     """Beyond the thesis: after a touch (mu_DC 1 for 10 ms, in swing) the memory m = exp(-t /
     tau) drives the hip to Theta_SO, -lambda_O m sin(theta_h - Theta_SO), and the knee on with

@@ -104,3 +104,21 @@ def test_on_flat_ground_the_corrective_reflex_never_acts():
     assert res.status == "completed"
     assert res.traces["plant.trunk_pos"][-1, 0] > 0.8      # it walked
     assert not np.any(res.traces["corrective.active"])
+
+
+@pytest.mark.parametrize("gate, falls", [(4.0, False), (0.0, True)])
+def test_the_roll_gate_keeps_the_stumbling_boost_from_tipping_the_robot_on_a_side_slope(
+        gate, falls):
+    """9 deg side slope, clean seed 0 (start x drawn by the seed, as studies/postural.yaml),
+    with the tonic overlay: its roll gate (4 deg) walks the 60 s; ungated, the boost on the
+    downhill feet's dorsum touches tips the robot over."""
+    from runner.run import RunOptions, prepare
+
+    sets = ["plant.terrain=side_slope", "plant.slope_deg=9", "plant.start_jitter=0.15",
+            f"stumbling.roll_gate={gate}"]
+    _, graph = prepare(RunOptions(graph=str(GRAPHS / "reflex.yaml"), seed=0, sets=sets,
+                                  overlays=[str(TONIC)]))
+    sim = Simulator(graph, record=["plant.trunk_pos"])
+    sim.reset(0)
+    res = sim.run(60.0)
+    assert (res.status == "fell") == falls
