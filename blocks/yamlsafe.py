@@ -131,6 +131,11 @@ def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> LineDict:
         if isinstance(key, dict | list | set | bytes):
             raise GraphError([Problem(loader.source_name, line,
                                       "a key must be a plain name, not a list or mapping")])
+        if isinstance(key, bool):  # YAML 1.1 reads on/off/yes/no as truth values
+            raise GraphError([Problem(loader.source_name, line,
+                                      f"key {show(key_node.value)} reads as the truth value "
+                                      f"{str(key).lower()}; quote it ('{key_node.value}') to "
+                                      "use it as a name")])
         if key in out:
             raise GraphError([Problem(loader.source_name, line,
                                       f"key {show(key)} appears twice")])
