@@ -106,11 +106,11 @@ def test_on_flat_ground_the_corrective_reflex_never_acts():
     assert not np.any(res.traces["corrective.active"])
 
 
-@pytest.mark.parametrize("gate, falls", [(4.0, False), (0.0, True)])
+@pytest.mark.parametrize("gate, falls", [(3.0, False), (0.0, True)])
 def test_the_roll_gate_keeps_the_stumbling_boost_from_tipping_the_robot_on_a_side_slope(
         gate, falls):
     """9 deg side slope, clean seed 0 (start x drawn by the seed, as studies/postural.yaml),
-    with the tonic overlay: its roll gate (4 deg) walks the 60 s; ungated, the boost on the
+    with the tonic overlay: its roll gate (3 deg) walks the 60 s; ungated, the boost on the
     downhill feet's dorsum touches tips the robot over."""
     from runner.run import RunOptions, prepare
 

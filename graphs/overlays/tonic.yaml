@@ -9,10 +9,11 @@ nodes:
           # deg/s, which held the uphill knees extended on a side slope); band 2 deg: the
           # walk's own roll sway (+-0.9 deg) left alone
           params: {side: {left: 1, right: -1}, rate: 1000.0, band: 2.0}}
-  # the roll gates the stumbling reflex's boost too: on a side slope the downhill feet's dorsum
-  # touches at 10-16 deg of roll (9 deg slope; on a bar at ~2), and the boost's withdrawal
-  # of those legs tipped the robot over
-  stumbling: {params: {roll_gate: 4.0}}
+  # the roll gates the stumbling reflex's boost too (full to 3 deg, none from 6): on a side
+  # slope the downhill feet's dorsum touches at 10-16 deg of roll (9 deg slope; on a bar at
+  # ~2), and the boost's withdrawal of those legs tipped the robot over (gate 4: falls on 3
+  # of 5 clean runs at 3 deg, gate 3: none; gate 2 fell on the 4 cm step; docs/RESULTS.md)
+  stumbling: {params: {roll_gate: 3.0}}
 edges:
   - {from: plant.roll, to: stumbling.roll}
   - {from: plant.knee, to: tonic.knee}
