@@ -224,10 +224,10 @@ class AdaptivePhase(Block):
     the step period T since the last onset (0.2 .. 3 s), omega <- omega + g (margin 2 pi / T
     - omega): under a periodic load of period T, omega approaches margin 2 pi / T by a factor
     (1 - g) per cycle, g = gain + settled (settled_gain - gain): an optional ``settled`` input
-    (an adaptive map's, default 0) lets omega follow the cadence while the map learns and hold
-    once the map has settled. sigma = ratio omega / L, L the mean stance GRF (a first-order filter
-    of GRF in stance, rate ``load_rate`` per step), as `blocks learn-predictor` sets it from a
-    passive run. No passive run or predictor file is needed.
+    (an adaptive map's, default 0) lets omega follow the cadence while the map learns and, with
+    settled_gain 0, hold once the map has settled. sigma = ratio omega / L, L the mean stance
+    GRF (a first-order filter of GRF in stance, rate ``load_rate`` per step), as `blocks
+    learn-predictor` sets it from a passive run. No passive run or predictor file is needed.
     """
 
     type_name = "cpg.adaptive_phase"
@@ -317,6 +317,15 @@ class AdaptivePredictor(Block):
         tau: float = Field(1.0, gt=0.0, description="prediction error filter [s]")
         consolidate: float = Field(0.0, ge=0.0,
                                    description="trusted this long, learning stops (0: never) [s]")
+
+        @model_validator(mode="after")
+        def _consolidation_needs_a_tolerance(self):
+            # without a tolerance the map is always trusted: it would stop learning for good
+            # at t = consolidate, whatever it had learned, and never be distrusted
+            if self.consolidate > 0.0 and self.tolerance <= 0.0:
+                raise ValueError("consolidate needs a tolerance > 0 (without one the map is "
+                                 "always trusted and would never learn again)")
+            return self
 
     inputs = {"phase": Port(unit="rad", range=(0.0, TWO_PI)),
               **{name: ACTIVITY for name in MOTONEURONS}}

@@ -227,7 +227,8 @@ def test_adaptive_predictor_consolidates_after_trusted_time_and_relearns_when_di
         np.testing.assert_array_equal(out["dut.settled"], want_settled, err_msg=mode)
     settled_at = want_settled.index(1.0)
     assert settled_at * dt < change                          # it settled on the first target
-    assert want_map[int(change / dt) + 1] == 1.0             # settled: the change is not learned
+    # step 41 reads the map before the new target's first update: step 42 would show it
+    assert want_map[int(change / dt) + 2] == 1.0             # settled: the change is not learned
     assert 0.0 in want_settled[int(change / dt):]            # distrusted after the change,
     assert want_map[-1] == 0.0                               # it relearned
 
@@ -323,3 +324,13 @@ def test_a_graph_file_overlay_equals_the_command_line_overlay(tmp_path, capsys):
     bad.write_text("description: x\noverlays: [../graphs/overlays/adaptive.yaml]\n")
     assert main(["validate", str(bad)]) == 2
     assert f"{bad}:2: overlays needs a base graph" in capsys.readouterr().err
+
+
+def test_adaptive_predictor_refuses_consolidation_without_a_tolerance():
+    """Always trusted (tolerance 0), a consolidating map would stop learning for good."""
+    from blocks import GraphError
+
+    with pytest.raises(GraphError, match="consolidate needs a tolerance > 0"):
+        block_graph("cpg.adaptive_predictor", {"consolidate": 5.0},
+                    {"phase": 1.0, "stance": 0.0, "swing": 0.0, "touchdown": 0.0,
+                     "liftoff": 0.0})

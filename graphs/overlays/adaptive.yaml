@@ -10,8 +10,8 @@ nodes:
   cpg: null          # the file-driven oscillator and predictor give way (with their edges)
   predictor: null
   # omega follows the cadence (a step of 0.5 per cycle) while the map learns and holds once the
-  # map has settled: a rhythm that keeps adapting co-adapts with the walk and drifts for ~20 s
-  # (clean 20-60 s: 1.9 ms with a trusted step of 0.1, 0.6 ms holding; seed 0)
+  # map has settled (with the map's consolidation below: clean 20-60 s 1.9 -> 0.6 ms, seed 0;
+  # holding omega alone gave 1.5); 0.5 rather than 0.3: delay 0.8 vs 1.0 ms, noise 7.7 vs 8.3
   rhythm: {type: cpg.adaptive_phase, lanes: legs, params: {gain: 0.5, settled_gain: 0.0}}
   # 64 bins, not 32: each bin then averages over more cycles (noise: 9.8 vs 11.0 ms, seeds
   # 0-4); sigma's ratio stays 0.95: 0.8 gained ~1 ms under noise but made the clean gait
