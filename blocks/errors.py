@@ -31,6 +31,14 @@ def show(value, limit: int = 60) -> str:
     return f"'{text}'" if isinstance(value, str) else text
 
 
+def key_path(loc) -> str:
+    """A pydantic error location as a dotted key path; a key that is not a plain word (blank,
+    spaces, punctuation) is quoted, so the path never reads as empty or as two paths."""
+    plain = re.compile(r"[\w\[\]-]+")
+    return ".".join(str(p) if isinstance(p, int) or plain.fullmatch(str(p)) else show(str(p))
+                    for p in loc)
+
+
 def located(file: str | None, line: int | None, message: str) -> str:
     where = f"{file}:{line}" if file and line else (file or "")
     return one_line(f"{where}: {message}" if where else message)

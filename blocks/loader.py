@@ -26,7 +26,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from .errors import GraphError, Problem, show, suggest
+from .errors import GraphError, Problem, key_path, show, suggest
 from .spec import (
     MAX_LANES,
     MAX_NAME,
@@ -201,7 +201,7 @@ def _pydantic_problems(exc: ValidationError, raw: LineDict, file: str,
         loc = tuple(err["loc"])
         if (loc[:-1] if loc[-1:] == ("[key]",) else loc) in covered:
             continue  # the name check already said what is wrong here
-        where = ".".join(str(p) for p in loc)
+        where = key_path(loc)
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             section = ("edge" if loc[:1] == ("edges",) else

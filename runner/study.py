@@ -51,7 +51,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from blocks.errors import GraphError, Problem, UserError, suggest
+from blocks.errors import GraphError, Problem, UserError, key_path, suggest
 from blocks.loader import _line_of
 from blocks.yamlsafe import LineDict, load_yaml
 
@@ -416,7 +416,7 @@ def _problems(exc: ValidationError, raw: LineDict, file: str) -> list[Problem]:
     problems = []
     for err in exc.errors():
         loc = tuple(err["loc"])
-        where = ".".join(str(p) for p in loc)
+        where = key_path(loc)
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             msg = f"unknown key '{loc[-1]}'{suggest(loc[-1], _FIELDS[_section(loc)])}"
