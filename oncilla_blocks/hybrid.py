@@ -354,9 +354,6 @@ class AdaptivePredictor(Block):
                map_swing, map_touchdown, map_liftoff, conf, bins, rate, learn, tau, tolerance,
                consolidate, dt):
         i = int(phase / TWO_PI * bins) % int(bins)
-        trust = 1.0
-        if tolerance > 0.0:
-            trust = min(max(2.0 - error / tolerance, 0.0), 1.0)
         plastic = learn
         if consolidate > 0.0:
             plastic = learn if trusted_for < consolidate else 0.0
@@ -368,8 +365,9 @@ class AdaptivePredictor(Block):
         map_touchdown[i] = map_touchdown[i] + r * (touchdown - map_touchdown[i])
         map_liftoff[i] = map_liftoff[i] + r * (liftoff - map_liftoff[i])
         conf[i] = conf[i] + r * (1.0 - conf[i])
+        # trust is 1 exactly while error <= tolerance (consolidation requires a tolerance)
         return (visits + plastic, error + min(dt / tau, 1.0) * (e - error),
-                (trusted_for + dt) * (trust >= 1.0))
+                (trusted_for + dt) * (error <= tolerance))
 
 
 @register

@@ -45,7 +45,7 @@ def _number(value) -> bool:
         value)
 
 
-def _check_run_json(path: Path) -> dict:
+def check_run_json(path: Path) -> dict:
     run = read_json(path, "run.json")
     problems = []
     if not isinstance(run.get("status"), str):
@@ -109,7 +109,7 @@ def check_run_folder(run_dir: str | Path, analysed: dict[str, int] | None = None
     if not run_dir.is_dir():
         why = "no such folder" if not run_dir.exists() else "not a folder"
         raise UserError(f"{why}; give a run folder written by `blocks run`", str(run_dir))
-    run = _check_run_json(run_dir / "run.json")
+    run = check_run_json(run_dir / "run.json")
     traces = load_npz(run_dir / "traces.npz")
     t = traces.get("t")
     if t is None or t.ndim != 1 or not np.issubdtype(t.dtype, np.number):
@@ -157,7 +157,7 @@ def _load_metrics(run_dir: Path):
         raise UserError("no such run folder", str(run_dir))
     if not path.exists():
         raise UserError("no metrics.json; run `blocks analyze` on the folder first", str(path))
-    profile = run_profile(_check_run_json(Path(run_dir) / "run.json"))
+    profile = run_profile(check_run_json(Path(run_dir) / "run.json"))
     if profile is None:
         raise UserError("the run has no plant with an analysis profile; nothing to compare",
                         str(run_dir))

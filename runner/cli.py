@@ -254,10 +254,11 @@ def _window(text: str | None) -> tuple[float, float | None] | None:
 
 
 def _cmd_analyze(args) -> int:
-    from .analyze import analyze_run, check_run_folder, run_profile
+    from .analyze import analyze_run, check_run_json, run_profile
 
     m = analyze_run(args.run_dir, _window(args.window))
-    profile = run_profile(check_run_folder(args.run_dir))   # analyze_run has checked it
+    # the folder is checked by analyze_run; only its run.json is read again here
+    profile = run_profile(check_run_json(Path(args.run_dir) / "run.json"))
     print(json.dumps({k: m[k] for k in profile.summary if k in m}, indent=1))
     return 0
 
