@@ -137,6 +137,11 @@ class LoopIO:
     numba ``types.ExternalFunction`` of two integers, e.g. a physics step by its C symbol) is
     called ``repeats`` times with ``external_args``; ``check(*args)`` returns 0 or a stop
     code. ``BoundaryBlock.stop(code)`` turns a code into a status and a reason.
+
+    The same work in C (the C backend, ``blocks.cbackend``): ``c_source`` defines
+    ``IO_read(double *out, void **A, const int64_t *I)``, ``IO_write(const double *inp, ...)``
+    and ``IO_check(void **A, const int64_t *I)``, reading the arguments by their ``names``
+    through ``a_<name>`` macros; ``external_address`` is the C function ``external`` calls.
     """
 
     read: Any
@@ -146,6 +151,9 @@ class LoopIO:
     external: Any = None
     external_args: tuple = ()
     repeats: int = 1
+    names: tuple = ()
+    c_source: str = ""
+    external_address: int = 0
 
 
 class BoundaryBlock(Block):

@@ -9,6 +9,10 @@ In compiled mode, when every boundary block offers its per-step work as compiled
 (``LoopIO``), the whole loop runs in machine code in chunks of ``NOISE_CHUNK`` steps; Python
 only refills the noise draws and handles signals between chunks. Otherwise Python calls each
 boundary block's ``read``/``advance`` around the step.
+
+The machine code comes from the C backend (``blocks.cbackend``: the system's C compiler,
+tenths of a second) when there is a compiler and every boundary offers its loop in C, else
+from numba (seconds); ``backend`` says which ('c', 'numba', or 'python' without either).
 """
 
 from __future__ import annotations
@@ -19,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .compile import compile_driver, compile_step, numba, warm
+from . import cbackend
+from .compile import cache_dir, compile_driver, compile_step, numba, warm
 from .errors import GraphError, Problem
 from .graph import Graph
 from .interpret import InterpretedStep
@@ -46,9 +51,14 @@ class RunResult:
 class Simulator:
     """A graph made runnable: one compiled step per structure, parameters as runtime values."""
 
-    def __init__(self, graph: Graph, mode: str = "compiled", record=(), use_numba: bool = True):
+    def __init__(self, graph: Graph, mode: str = "compiled", record=(), use_numba: bool = True,
+                 backend: str = "auto"):
+        """``backend`` (compiled mode): 'auto' (C where it can, else numba), 'c' (C or an
+        error), 'numba'; ``use_numba=False`` runs the generated source as plain Python."""
         if mode not in ("compiled", "interpreted"):
             raise ValueError(f"mode must be compiled or interpreted, not {mode!r}")
+        if backend not in ("auto", "c", "numba"):
+            raise ValueError(f"backend must be auto, c or numba, not {backend!r}")
         self.mode = mode
         check_patterns(graph, list(record))
         self.plan: Plan = make_plan(graph, record)
@@ -65,10 +75,27 @@ class Simulator:
             self.step_fn, self.source, self.backend = InterpretedStep(self.plan), "", "python"
             self.program, self.compile_key, self._step_source = None, "", ""
         self.structure = structure_key(self.plan)
-        self._driver = None
+        self._driver = self._c = None
         self._progress = np.zeros(1, dtype=np.int64)
-        self._use_driver = mode == "compiled" and self.backend == "numba"
         self.set_graph(graph)
+        if mode == "compiled" and use_numba and backend != "numba":
+            why = "" if cbackend.usable(self._loops) else (
+                "no C compiler" if cbackend.compiler() is None
+                else "a boundary block offers no C loop")
+            if not why:
+                try:
+                    cbackend.generate(self.source, self._loops, NOISE_CHUNK)
+                    self.backend = "c"
+                except cbackend.Untranslatable as exc:   # numba compiles what C cannot
+                    why = str(exc)
+            if why and backend == "c":
+                raise ValueError(f"the C backend cannot run this graph: {why}")
+        self._use_driver = mode == "compiled" and self.backend in ("numba", "c")
+
+    @property
+    def compiled_loop(self) -> bool:
+        """Whether ``run`` steps in machine code (C or numba), not in a Python loop."""
+        return self._driver is not None or self._c is not None
 
     # -- parameters ----------------------------------------------------------------------
     def set_graph(self, graph: Graph, plan: Plan | None = None) -> None:
@@ -100,7 +127,7 @@ class Simulator:
                               for buf in (self.blocks[nid].out_buffer,
                                           self.blocks[nid].in_buffer))
         self._loops = [b.loop_io() for b in self.blocks.values()]
-        self._driver = None
+        self._driver = self._c = None
         self._prepared = False
         self.reset(0)
 
@@ -143,6 +170,9 @@ class Simulator:
         if self.program is None:
             self.step_fn(n, t, self.S, self.P, self.W, n % NOISE_CHUNK, rec, rrow,
                          *self._buffers)
+        elif self._c is not None:
+            self._c.step(n, t, self.graph.dt, self.S, self.P, self.W, n % NOISE_CHUNK, rec,
+                         rrow, self._Y, self.program.code, *self._buffers)
         else:
             self.step_fn(n, t, self.graph.dt, self.S, self.P, self.W, n % NOISE_CHUNK, rec,
                          rrow, self._Y, self.program.code, *self._buffers)
@@ -161,6 +191,14 @@ class Simulator:
         """Compile (or load) everything the loop runs; returns how long each part took."""
         rec = self._record_buffer(1)
         how, step_s = "none", 0.0
+        if self.backend == "c":
+            self._c, how, step_s = cbackend.load(self.source, self._loops, NOISE_CHUNK,
+                                                 cache_dir())
+            self._prepared = True
+            # one C file holds the step and the loop: one build, timed as the step's
+            self.timing = {"step_cache": how, "step_compile_s": step_s,
+                           "loop_cache": how, "loop_compile_s": 0.0}
+            return self.timing
         if self.mode == "compiled":
             how, step_s = warm(self.step_fn, 0, 0.0, self.graph.dt, self.S, self.P, self.W,
                                0, rec, 0, self._Y, self.program.code, *self._buffers)
@@ -194,10 +232,12 @@ class Simulator:
         for block in self.blocks.values():
             block.begin(steps)
         self._loops = [b.loop_io() for b in self.blocks.values()]   # begin may resize
+        if self._c is not None:
+            self._c.set_loops(self._loops)
         status, reason, done = "completed", "", 0
         start = time.perf_counter()
         try:
-            if self._driver is not None and stop_on_boundary:
+            if self.compiled_loop and stop_on_boundary:
                 status, reason, done = self._run_compiled(rec, steps)
             else:   # an overflow is caught by _nonfinite, not warned about per step
                 with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
@@ -231,7 +271,12 @@ class Simulator:
                     self.W[:] = self.rng.standard_normal((NOISE_CHUNK, self.plan.n_noise))
                 count = min(steps - self._done, NOISE_CHUNK - wrow)
                 k0 = self._done
-                ran, who, code = self._driver(*self._driver_args(rec, k0, count))
+                if self._c is not None:
+                    ran, who, code = self._c.drive(self.n, k0, count, self.graph.dt, self.S,
+                                                   self.P, self.W, rec, self._progress,
+                                                   self._Y, self.program.code, self._buffers)
+                else:
+                    ran, who, code = self._driver(*self._driver_args(rec, k0, count))
                 self._done += ran
                 self.n = n0 + self._done
                 if self._on_chunk is not None:

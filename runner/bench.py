@@ -183,7 +183,7 @@ def _bench_graph(path: str, steps: int, overlays=(), repeats: int = 5) -> None:
         replays.append(_replay(sim, controls))
         rollouts.append(_rollout(sim, controls))
     loop, replay, roll = (float(np.median(v)) for v in (loops, replays, rollouts))
-    how = "compiled loop" if sim._driver is not None else "Python loop"
+    how = "compiled loop" if sim.compiled_loop else "Python loop"
     print(f"{path}: closed loop {loop:.2f} us/step ({sim.backend}, {how}); mj_step from a "
           f"Python loop replaying its controls {replay:.2f} us/step; mujoco.rollout (C) "
           f"replaying them {roll:.2f} us/step; closed loop / rollout {loop / roll:.3f}x, "

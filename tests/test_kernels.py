@@ -175,26 +175,31 @@ def test_truth_values_and_if_blocks_compile_and_match_their_closed_form(tmp_path
     g = load(graph)
     names = ["step", "band", "off", "nan", "branch"]
     runs = {}
+    record = ["u.y", *(f"dut.{n}" for n in names)]
     for mode in ("compiled", "interpreted"):
-        sim = Simulator(g, mode=mode, record=["u.y", *(f"dut.{n}" for n in names)])
-        runs[mode] = sim.run(0.006).traces
+        runs[mode] = Simulator(g, mode=mode, record=record).run(0.006).traces
     if numba is not None:
-        assert Simulator(g).backend == "numba"
+        sim = Simulator(g, record=record, backend="numba")
+        assert sim.backend == "numba"
+        runs["numba"] = sim.run(0.006).traces
     u = runs["compiled"]["u.y"]
     assert set(np.round(u, 9)) >= {0.2, 1.0, 2.0}
     expected = {"step": (u >= 0.5) * 1.0, "band": ((u >= 0.5) & (u < 1.5)) * 1.0,
                 "off": (u < 0.5) * 1.0, "nan": np.zeros_like(u),
                 "branch": np.where(u > 1.0, 2.0 * u, -u)}
     for n in names:
-        np.testing.assert_array_equal(runs["compiled"][f"dut.{n}"], expected[n], err_msg=n)
-        np.testing.assert_array_equal(runs["interpreted"][f"dut.{n}"], expected[n], err_msg=n)
+        for mode, traces in runs.items():
+            np.testing.assert_array_equal(traces[f"dut.{n}"], expected[n], err_msg=f"{mode} {n}")
 
 
 @pytest.mark.skipif(numba is None, reason="numba's own refusal needs numba")
-def test_a_kernel_numba_refuses_after_the_checks_is_one_located_line(tmp_path, capsys):
+def test_a_kernel_numba_refuses_after_the_checks_is_one_located_line(tmp_path, capsys,
+                                                                    monkeypatch):
     """The checker cannot know every signature numba has: math.log with a base passes it
-    (Python takes one), numba 0.68 has no log(float64, float64). The run stops with one
-    line at the kernel's file and line naming the block type and the node, exit 2."""
+    (Python takes one), numba 0.68 has no log(float64, float64). On the numba backend (no C
+    compiler) the run stops with one line at the kernel's file and line naming the block
+    type and the node, exit 2."""
+    monkeypatch.setenv("BLOCKS_CC", "none")
     plugin = tmp_path / "late_blocks.py"
     plugin.write_text(HEADER.replace("Bad{n}", "Late").replace("bad{n}.block", "late.block")
                       .replace("{{", "{").replace("}}", "}")

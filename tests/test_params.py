@@ -31,7 +31,7 @@ def test_set_params_reuses_the_compiled_step_and_matches_a_fresh_build():
     sim.set_params(["share=0.62"])
     assert sim.step_fn is step and sim.structure == structure
     after = _run(sim)
-    assert sim._driver is not None          # still the compiled loop, not Python stepping
+    assert sim.compiled_loop          # still the compiled loop, not Python stepping
     assert sim.timing["step_cache"] == "memory"
     fresh = Simulator(load(MODEL11, ["share=0.62", "blend_stance.start=0.2"]),
                       record=["plant.*", "blend_stance.psi"])

@@ -92,6 +92,11 @@ def check(qpos, zadr, xmat, body, sensordata, touch, warnings, watched, limits, 
 
 
 # one argument list for the three loop functions: each takes what it needs by position
+# (the C loop, loop.c, reads them by these names)
+LOOP_ARGS = ("sensordata", "src", "dst", "scale", "xmat", "body", "att", "xfrc", "push", "ctrl",
+             "ctrl_idx", "ctrl_scale", "target", "lag", "rate", "force", "qpos", "zadr",
+             "touch", "warnings", "watched", "limits", "counters", "log")
+C_SOURCE = (Path(__file__).parent / "loop.c").read_text()
 @numba.njit(cache=True, inline="always")
 def loop_read(out, sensordata, src, dst, scale, xmat, body, att, xfrc, push, ctrl, ctrl_idx,
               ctrl_scale, target, lag, rate, force, qpos, zadr, touch, warnings, watched, limits,
@@ -126,7 +131,7 @@ def _mj_step_symbol():
     llvm.add_symbol("mj_step", address)
     # pointers passed as 64-bit integers (the C calling convention is the same)
     return numba.types.ExternalFunction("mj_step", numba.types.void(numba.types.intp,
-                                                                    numba.types.intp))
+                                                                    numba.types.intp)), address
 
 
-MJ_STEP = _mj_step_symbol()
+MJ_STEP, MJ_STEP_ADDRESS = _mj_step_symbol() or (None, 0)

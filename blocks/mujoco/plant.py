@@ -290,6 +290,7 @@ class MujocoPlant(BoundaryBlock):
 
     # -- stepping ------------------------------------------------------------------------
     def _args(self) -> tuple:
+        """The loop functions' arguments, in the order of LOOP_ARGS (their names in C)."""
         d = self.data
         return (d.sensordata, self._src, self._dst, self._scale, d.xmat, self._body,
                 self._att, d.xfrc_applied, self._push, d.ctrl, self._ctrl_idx,
@@ -316,7 +317,8 @@ class MujocoPlant(BoundaryBlock):
         return LoopIO(read=k.loop_read, write=k.loop_write, check=k.loop_check,
                       args=self._args(), external=k.MJ_STEP,
                       external_args=(self.model._address, self.data._address),
-                      repeats=self.params.substeps)
+                      repeats=self.params.substeps, names=k.LOOP_ARGS, c_source=k.C_SOURCE,
+                      external_address=k.MJ_STEP_ADDRESS)
 
     def stop(self, code: int, step: int) -> str:
         d = self.data
