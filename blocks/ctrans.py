@@ -273,8 +273,10 @@ class _Function:
             name, xs = fn.attr, [self.cast(a, DBL) for a in args]
             if name in _MATH:
                 return f"{_MATH[name]}({', '.join(xs)})"
-            if name in _MATH_INT or name in _MATH_BOOL:
-                return f"{name}({xs[0]})" if len(xs) == 1 else _bad(node)
+            if name in _MATH_INT and len(xs) == 1:   # Python's int: no negative zero
+                return f"({name}({xs[0]}) + 0.0)"
+            if name in _MATH_BOOL and len(xs) == 1:
+                return f"{name}({xs[0]})"
             if name == "log":
                 return (f"py_log({xs[0]})" if len(xs) == 1
                         else f"(py_log({xs[0]}) / py_log({xs[1]}))")
@@ -376,10 +378,6 @@ class _Function:
         lines += [f"    {kind} {name} = 0;" for name, kind in self.locals.items()]
         lines += self.body(self.func.body, 1)
         return "\n".join([*lines, "}"]) + "\n"
-
-
-def _bad(node):
-    raise Untranslatable(ast.unparse(node))
 
 
 def translate(source: str, params: dict, name: str = "step", ret: str = INT,
