@@ -176,19 +176,27 @@ def _bench_graph(path: str, steps: int, overlays=(), repeats: int = 5) -> None:
     sim = Simulator(load(path, overlays=overlays), mode="compiled")
     sim.prepare()
     controls = _record_controls(sim, steps)
-    # interleaved repeats, medians quoted: one slow repeat (a busy core) does not decide
+    # interleaved repeats, their order alternated, medians quoted: one slow repeat (a busy
+    # core) does not decide, and each ratio is taken within one repeat, between figures
+    # measured seconds apart on the same machine state (this VM drifts by 10-20 % a minute)
     loops, replays, rollouts = [], [], []
-    for _ in range(repeats):
-        loops.append(_time_sim(sim, steps))
-        replays.append(_replay(sim, controls))
-        rollouts.append(_rollout(sim, controls))
+    measures = [lambda: _time_sim(sim, steps), lambda: _replay(sim, controls),
+                lambda: _rollout(sim, controls)]
+    for r in range(repeats):
+        order = (0, 1, 2) if r % 2 == 0 else (2, 1, 0)
+        got = {k: measures[k]() for k in order}
+        loops.append(got[0])
+        replays.append(got[1])
+        rollouts.append(got[2])
     loop, replay, roll = (float(np.median(v)) for v in (loops, replays, rollouts))
+    to_roll = float(np.median(np.array(loops) / np.array(rollouts)))
+    to_replay = float(np.median(np.array(loops) / np.array(replays)))
     how = "compiled loop" if sim.compiled_loop else "Python loop"
     print(f"{path}: closed loop {loop:.2f} us/step ({sim.backend}, {how}); mj_step from a "
           f"Python loop replaying its controls {replay:.2f} us/step; mujoco.rollout (C) "
-          f"replaying them {roll:.2f} us/step; closed loop / rollout {loop / roll:.3f}x, "
-          f"closed loop / Python mj_step {loop / replay:.3f}x (medians of {repeats} "
-          f"interleaved repeats of {steps} steps)")
+          f"replaying them {roll:.2f} us/step; closed loop / rollout {to_roll:.3f}x, "
+          f"closed loop / Python mj_step {to_replay:.3f}x (medians of {repeats} "
+          f"interleaved repeats of {steps} steps; ratios within each repeat)")
 
 
 def _bench_chains(sizes: list[int]) -> None:
@@ -254,7 +262,7 @@ def bench(args) -> int:
         _bench_chains(args.chain)
         return 0
     if args.graph:
-        _bench_graph(args.graph, steps, getattr(args, "overlay", []), max(5, args.repeats))
+        _bench_graph(args.graph, steps, getattr(args, "overlay", []), max(9, args.repeats))
         return 0
     graph = synthetic_graph()
     n_blocks = len(graph.nodes)
