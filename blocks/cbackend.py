@@ -10,7 +10,8 @@ written against its arguments by name); otherwise, or with no working compiler, 
 scheduler uses numba. ``BLOCKS_CC`` names the compiler (``none``: never use C).
 
 The library is cached in the compile cache as ``c_<hash>.so``, the hash covering the C text,
-the compiler's identity and the flags; it is written whole (a temporary file, then a rename).
+the compiler's identity, the machine and the flags; it is written whole (a temporary file,
+then a rename).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import ctypes
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import sysconfig
@@ -87,7 +89,9 @@ def build(source: str, folder: Path) -> tuple[Path, str]:
     cc = compiler()
     if cc is None:
         raise BuildError("no C compiler")
-    key = hashlib.sha256("\n".join([source, cc[1], *FLAGS]).encode()).hexdigest()[:16]
+    # the machine too: a cache shared over a network (cluster workers) may serve other CPUs
+    key = hashlib.sha256("\n".join([source, cc[1], platform.machine(), *FLAGS]).encode()
+                         ).hexdigest()[:16]
     lib = folder / f"c_{key}.so"
     if lib.exists():
         return lib, "hit"

@@ -1,8 +1,9 @@
 """Progress of a long run: on a terminal, a line as each phase starts (compile, analysis,
-video) and a tqdm bar with rate and ETA while it steps; with ``BLOCKS_PROGRESS=lines`` (a
-log, CI) one line per phase as it ends; otherwise nothing (stderr stays for errors, one
-line each). The run's ``time:`` line gives every phase's duration either way;
-``BLOCKS_PROGRESS=off`` silences the terminal too."""
+video) and a tqdm bar with rate and ETA while it steps; elsewhere (a log, CI, a pipe) one
+line as each phase that took 2 s or more ends, so a short run or a failed one keeps stderr
+for its error, one line; ``BLOCKS_PROGRESS=lines`` a line for every phase, ``off`` none,
+``bar`` the terminal's. The run's ``time:`` line gives every phase's duration either way.
+``Progress(terminal=False)`` (the Python API) shows only what BLOCKS_PROGRESS asks for."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import os
 import sys
 import time
 from collections.abc import Callable, Iterator
+
+LONG_S = 2.0   # off a terminal, a phase at least this long gets its line
 
 
 class Progress:
@@ -22,8 +25,8 @@ class Progress:
         wanted = os.environ.get("BLOCKS_PROGRESS", "")
         tty = (hasattr(self.stream, "isatty") and self.stream.isatty() if terminal is None
                else terminal)
-        self.mode = (wanted if wanted in ("off", "lines", "bar")
-                     else ("bar" if tty else "off"))
+        self.mode = (wanted if wanted in ("off", "lines", "bar") else
+                     "bar" if tty else "off" if terminal is False else "long")
 
     def _say(self, text: str) -> None:
         print(f"{self.label}: {text}", file=self.stream, flush=True)
@@ -34,13 +37,18 @@ class Progress:
         if self.mode == "bar":
             self._say(f"{text} ...")
         yield
-        if self.mode == "lines":
-            self._say(f"{text}: {time.perf_counter() - start:.1f} s")
+        self._ended(text, start)
+
+    def _ended(self, text: str, start: float) -> None:
+        seconds = time.perf_counter() - start
+        if self.mode == "lines" or (self.mode == "long" and seconds >= LONG_S):
+            self._say(f"{text}: {seconds:.1f} s")
 
     def steps(self, total: int, dt: float) -> tuple[Callable[[int], None], Callable[[], None]]:
         """(update(steps done), close()) for the stepping: a bar in simulated seconds."""
         if self.mode != "bar" or total <= 0:
-            return (lambda done: None), (lambda: None)
+            start = time.perf_counter()
+            return (lambda done: None), (lambda: self._ended("stepping", start))
         from tqdm import tqdm
 
         # a refresh per chunk of 4096 steps: a few a second, cheap

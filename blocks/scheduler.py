@@ -192,13 +192,20 @@ class Simulator:
         rec = self._record_buffer(1)
         how, step_s = "none", 0.0
         if self.backend == "c":
-            self._c, how, step_s = cbackend.load(self.source, self._loops, NOISE_CHUNK,
-                                                 cache_dir())
-            self._prepared = True
-            # one C file holds the step and the loop: one build, timed as the step's
-            self.timing = {"step_cache": how, "step_compile_s": step_s,
-                           "loop_cache": how, "loop_compile_s": 0.0}
-            return self.timing
+            try:
+                self._c, how, step_s = cbackend.load(self.source, self._loops, NOISE_CHUNK,
+                                                     cache_dir())
+            except (cbackend.BuildError, OSError) as exc:   # e.g. a cache mounted noexec
+                self.backend, note = "numba" if numba is not None else "python", str(exc)
+                self._use_driver = self.backend == "numba"
+            else:
+                self._prepared = True
+                # one C file holds the step and the loop: one build, timed as the step's
+                self.timing = {"step_cache": how, "step_compile_s": step_s,
+                               "loop_cache": how, "loop_compile_s": 0.0}
+                return self.timing
+        else:
+            note = ""
         if self.mode == "compiled":
             how, step_s = warm(self.step_fn, 0, 0.0, self.graph.dt, self.S, self.P, self.W,
                                0, rec, 0, self._Y, self.program.code, *self._buffers)
@@ -212,6 +219,8 @@ class Simulator:
         self._prepared = True
         self.timing = {"step_cache": how, "step_compile_s": step_s,
                        "loop_cache": loop_how if driver_s else "none", "loop_compile_s": driver_s}
+        if note:
+            self.timing["c_backend"] = f"not used: {note}"
         return self.timing
 
     def run(self, duration: float, stop_on_boundary: bool = True,

@@ -1,8 +1,9 @@
 """Shared test helpers: tiny graphs written to tmp files, the compile cache of the test runs
 (.pytest_cache/blocks-cache: compiled code is keyed on its source, so a second session loads
-what the first compiled, as a developer's edit loop wants; a fresh clone starts empty), and
-the `unit` marker (every test marked neither closed_loop nor fuzz), which is held to its word:
-a unit test that builds the MuJoCo plant fails and says to mark it closed_loop."""
+what the first compiled, as a developer's edit loop wants; a fresh clone starts empty),
+progress lines off, and the `unit` marker (every test marked neither closed_loop nor fuzz),
+which is held to its word: a unit test that builds the MuJoCo plant fails and says to mark
+it closed_loop."""
 
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ import yaml
 os.environ.setdefault("MUJOCO_GL", "egl")
 ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("BLOCKS_CACHE", str(ROOT / ".pytest_cache" / "blocks-cache"))
+# off a terminal a phase of 2 s or more logs a line: under load that would be some runs and
+# not others; tests/test_progress.py sets it as each of its cases needs
+os.environ.setdefault("BLOCKS_PROGRESS", "off")
 GRAPHS = ROOT / "graphs"
 
 

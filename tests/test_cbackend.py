@@ -184,3 +184,22 @@ def test_the_library_is_cached_and_a_new_process_loads_it(tmp_path):
     names = sorted(p.suffix for p in tmp_path.glob("c_*"))
     assert names == [".c", ".so"], names
     assert not list(tmp_path.glob("*.tmp*"))
+
+
+@needs_cc
+@pytest.mark.skipif(numba is None, reason="the fallback is numba")
+def test_a_library_that_cannot_be_loaded_falls_back_to_numba(monkeypatch):
+    """A cache the C library cannot be loaded from (e.g. mounted noexec): the run goes on
+    with numba and run.json's timing says why."""
+    def refuse(*args, **kwargs):
+        raise OSError("cannot map the library: operation not permitted")
+
+    monkeypatch.setattr(cbackend, "load", refuse)
+    sim = Simulator(load("graphs/demo/oscillator.yaml"), record=["*"])
+    assert sim.backend == "c"
+    timing = sim.prepare()
+    assert sim.backend == "numba" and "operation not permitted" in timing["c_backend"]
+    reference = Simulator(load("graphs/demo/oscillator.yaml"), record=["*"],
+                          backend="numba").run(0.5).traces
+    for key, value in sim.run(0.5).traces.items():
+        np.testing.assert_array_equal(value, reference[key], err_msg=key)

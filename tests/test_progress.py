@@ -1,11 +1,12 @@
-"""Progress: a terminal gets a line per phase and a stepping bar; BLOCKS_PROGRESS=lines a line
-per phase as it ends; anything else (a pipe, a test) nothing, so stderr keeps one line per
-error."""
+"""Progress: a terminal gets a line per phase and a stepping bar; elsewhere a line as each
+phase of 2 s or more ends (nothing for short ones, so stderr keeps one line per error);
+BLOCKS_PROGRESS=lines a line per phase; the Python API nothing unless asked."""
 
 from __future__ import annotations
 
 import io
 import re
+import time
 
 import pytest
 
@@ -34,14 +35,24 @@ def test_a_terminal_gets_phase_lines_and_a_bar_that_reaches_the_end(monkeypatch)
     assert shown and max(map(float, shown)) >= 1.0, text   # the bar moved with the steps
 
 
-def test_a_pipe_gets_nothing_and_lines_mode_one_line_per_phase(monkeypatch):
+def test_a_pipe_gets_a_line_per_long_phase_and_lines_mode_one_per_phase(monkeypatch):
     monkeypatch.delenv("BLOCKS_PROGRESS", raising=False)
     quiet = io.StringIO()
     progress = Progress(stream=quiet)
     with progress.phase("compiling"):
         pass
-    progress.steps(10, 1e-3)[0](10)
+    update, close = progress.steps(10, 1e-3)
+    update(10)
+    close()
     assert quiet.getvalue() == ""
+    monkeypatch.setattr("blocks.progress.LONG_S", 0.05)
+    with progress.phase("rendering"):
+        time.sleep(0.06)
+    assert re.fullmatch(r"blocks run: rendering: 0\.\d s\n", quiet.getvalue()), quiet.getvalue()
+    api = io.StringIO()
+    with Progress(stream=api, terminal=False).phase("rendering"):
+        time.sleep(0.06)
+    assert api.getvalue() == ""
     monkeypatch.setenv("BLOCKS_PROGRESS", "lines")
     logged = io.StringIO()
     with Progress(stream=logged).phase("compiling"):
@@ -57,4 +68,5 @@ def test_blocks_run_logs_each_phase_with_lines(tmp_path, monkeypatch, capsys):
                  str(tmp_path / "r")]) == 0
     err = capsys.readouterr().err.splitlines()
     assert [line.split(":")[1].split("(")[0].strip() for line in err] == [
-        "preparing the step program and the run loop", "analysis and the report's figures"]
+        "preparing the step program and the run loop", "stepping",
+        "analysis and the report's figures"]
