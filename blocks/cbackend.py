@@ -23,6 +23,7 @@ import platform
 import shutil
 import subprocess
 import sysconfig
+import tempfile
 import time
 from functools import cache
 from pathlib import Path
@@ -33,8 +34,10 @@ from .ctrans import INT, PRELUDE, Untranslatable, translate
 
 CC_ENV = "BLOCKS_CC"
 # no fast-math: IEEE operations in source order, no fused multiply-add (the interpreted
-# mode's results, bit for bit); errno is never read, so math calls may be inlined
-FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off", "-fno-math-errno", "-std=gnu11")
+# mode's results, bit for bit); errno is never read, so math calls may be inlined; integer
+# overflow wraps (defined behaviour, as numba's does)
+FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off", "-fno-math-errno", "-fwrapv",
+         "-std=gnu11")
 
 _C_TYPES = {np.dtype(np.float64): "double", np.dtype(np.int64): "int64_t",
             np.dtype(np.int32): "int32_t", np.dtype(np.uint32): "uint32_t"}
@@ -43,14 +46,14 @@ _C_TYPES = {np.dtype(np.float64): "double", np.dtype(np.int64): "int64_t",
 def compiler() -> tuple[str, str] | None:
     """(the C compiler's path, its identity line), or None if there is none that works
     (``BLOCKS_CC``, else ``CC``, Python's own compiler, cc, gcc, clang)."""
-    return _probe(os.environ.get(CC_ENV, ""))
+    return _probe(os.environ.get(CC_ENV, ""), os.environ.get("CC", ""))
 
 
 @cache
-def _probe(choice: str) -> tuple[str, str] | None:
+def _probe(choice: str, cc_env: str) -> tuple[str, str] | None:
     if choice.lower() == "none":
         return None
-    names = [choice] if choice else [os.environ.get("CC", ""),
+    names = [choice] if choice else [cc_env,
                                      (sysconfig.get_config_var("CC") or "").split(" ")[0],
                                      "cc", "gcc", "clang"]
     for name in filter(None, names):
@@ -62,8 +65,9 @@ def _probe(choice: str) -> tuple[str, str] | None:
                                  timeout=20)
         except (OSError, subprocess.SubprocessError):
             continue
-        if out.returncode == 0:
-            return path, (out.stdout.splitlines() or [""])[0]
+        if out.returncode == 0:   # identity: the compiler, its version and the C library
+            version = (out.stdout.splitlines() or [""])[0]
+            return path, f"{path} {version} {' '.join(platform.libc_ver())}"
     return None
 
 
@@ -96,10 +100,14 @@ def build(source: str, folder: Path) -> tuple[Path, str]:
     if lib.exists():
         return lib, "hit"
     src = folder / f"c_{key}.c"
-    tmp_src = src.with_suffix(f".{os.getpid()}.tmp.c")
-    tmp_src.write_text(source)
+    # temporary names unique across processes and hosts (a cache on a shared file system)
+    fd, tmp_src = tempfile.mkstemp(prefix=f"c_{key}.", suffix=".tmp.c", dir=folder)
+    with os.fdopen(fd, "w") as out:
+        out.write(source)
     os.replace(tmp_src, src)
-    tmp = lib.with_suffix(f".{os.getpid()}.tmp.so")
+    fd, tmp_name = tempfile.mkstemp(prefix=f"c_{key}.", suffix=".tmp.so", dir=folder)
+    os.close(fd)
+    tmp = Path(tmp_name)
     try:
         done = _run_interruptibly([cc[0], *FLAGS, "-o", str(tmp), str(src), "-lm"])
         if done.returncode != 0:
@@ -139,8 +147,11 @@ def arg_macros(names: tuple[str, ...], values: tuple) -> list[str]:
                       f"#define a_{name}_at(j) {at} + (j) * I[{4 * i + 2}]))",
                       f"#define a_{name}_at2(r, c) {at} + (r) * I[{4 * i + 2}] + (c) * "
                       f"I[{4 * i + 3}]))"]
-        else:
+        elif isinstance(value, int | np.integer):
             lines.append(f"#define a_{name} (I[{4 * i}])")
+        else:
+            raise Untranslatable(f"loop argument {name}: {type(value).__name__}, not an "
+                                 "integer or an array")
     return lines
 
 
@@ -264,17 +275,18 @@ class CLoop:
 
 
 _LIBS: dict[Path, ctypes.CDLL] = {}   # loaded in this process
-_BUILT: dict[str, Path] = {}          # C text -> its library
+_BUILT: dict[tuple, Path] = {}        # (C text, compiler) -> its library
 
 
 def load(step_source: str, loops: list, chunk: int, folder: Path) -> tuple[CLoop, str, float]:
     """Build (or find) and load the C step and loop: (it, 'memory'/'hit'/'miss', seconds)."""
     start = time.perf_counter()
     source = generate(step_source, loops, chunk)
-    if source in _BUILT and _BUILT[source] in _LIBS:
-        return CLoop(_BUILT[source], loops), "memory", time.perf_counter() - start
+    known = (source, compiler())
+    if known in _BUILT and _BUILT[known] in _LIBS:
+        return CLoop(_BUILT[known], loops), "memory", time.perf_counter() - start
     lib, how = build(source, folder)
-    _BUILT[source] = lib
+    _BUILT[known] = lib
     return CLoop(lib, loops), how, time.perf_counter() - start
 
 

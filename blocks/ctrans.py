@@ -42,13 +42,14 @@ static inline double py_fdiv(double a, double b) {
     return f;
 }
 static inline int64_t py_imod(int64_t a, int64_t b) {
-    if (b == 0) return 0;
+    if (b == 0 || b == -1) return 0;
     int64_t r = a % b;
     if (r != 0 && ((r < 0) != (b < 0))) r += b;
     return r;
 }
 static inline int64_t py_idiv(int64_t a, int64_t b) {
     if (b == 0) return 0;
+    if (b == -1) return -a;   /* INT64_MIN / -1 traps; -fwrapv makes -a defined */
     int64_t q = a / b;
     if ((a % b != 0) && ((a < 0) != (b < 0))) q -= 1;
     return q;
@@ -60,12 +61,12 @@ static inline int64_t py_imax(int64_t a, int64_t b) { return b > a ? b : a; }
 static inline double py_log(double x) { return log(x); }
 """
 
-# math.* by its C spelling (x is the argument list, already translated)
+# math.* that CPython computes with the C library, by name (gamma, lgamma and hypot are
+# CPython's own code, whose last bits differ from libm's: not translated, numba runs them)
 _MATH = {name: name for name in (
     "acos", "acosh", "asin", "asinh", "atan", "atan2", "atanh", "copysign", "cos", "cosh",
-    "erf", "erfc", "exp", "expm1", "fabs", "hypot", "lgamma", "log10", "log1p", "log2",
-    "pow", "sin", "sinh", "sqrt", "tan", "tanh", "ldexp")}
-_MATH.update({"gamma": "tgamma"})
+    "erf", "erfc", "exp", "expm1", "fabs", "log10", "log1p", "log2", "pow", "sin", "sinh",
+    "sqrt", "tan", "tanh", "ldexp")}
 _MATH_INT = {"floor", "ceil", "trunc"}     # Python returns an int; the double is the same value
 _MATH_BOOL = {"isfinite", "isinf", "isnan"}
 _CONST = {"pi": "M_PI", "e": "M_E", "tau": "(2.0 * M_PI)", "inf": "INFINITY", "nan": "NAN"}
@@ -174,6 +175,8 @@ class _Function:
             if isinstance(node.value, bool):
                 return "1" if node.value else "0"
             if isinstance(node.value, int):
+                if not -2**63 < node.value < 2**63:
+                    raise Untranslatable(f"integer {node.value} beyond 64 bits")
                 return f"((int64_t){node.value})"
             return _literal(node.value)
         if isinstance(node, ast.Name):
@@ -277,7 +280,7 @@ class _Function:
                 return f"({name}({xs[0]}) + 0.0)"
             if name in _MATH_BOOL and len(xs) == 1:
                 return f"{name}({xs[0]})"
-            if name == "log":
+            if name == "log" and len(xs) in (1, 2):
                 return (f"py_log({xs[0]})" if len(xs) == 1
                         else f"(py_log({xs[0]}) / py_log({xs[1]}))")
             if name == "degrees" and len(xs) == 1:
@@ -301,8 +304,10 @@ class _Function:
         return f"{name}[{self.cast_int(index)}]"
 
     def cast_int(self, node: ast.expr) -> str:
-        text = self.expr(node)
-        return text if self.type_of(node) == INT else f"((int64_t)({text}))"
+        """An index or a range bound: an integer, as Python and numba require."""
+        if self.type_of(node) != INT:
+            raise Untranslatable(f"a float index or bound: {ast.unparse(node)}")
+        return self.expr(node)
 
     # -- statements -----------------------------------------------------------------------
     def body(self, stmts: list[ast.stmt], depth: int) -> list[str]:

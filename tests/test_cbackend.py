@@ -77,7 +77,11 @@ def test_the_translation_computes_what_python_computes_bit_for_bit(tmp_path):
 
 def test_what_the_translator_does_not_know_is_refused():
     for body in ("Y[0] = X[0] if X[0] in (1.0,) else 0.0", "Y[0] = float(int(X[0]) | 1)",
-                 "Y[0] = sum(X)", "for a, b in X:\n        pass"):
+                 "Y[0] = sum(X)", "for a, b in X:\n        pass",
+                 "Y[0] = math.gamma(X[0])",            # CPython's own, not libm's
+                 "Y[0] = X[0] * 18446744073709551616",  # beyond 64 bits
+                 "Y[0] = X[X[1]]",                      # a float index
+                 "Y[0] = math.log(X[0], 2.0, 3.0)"):
         with pytest.raises(Untranslatable):
             translate(f"def f(X, Y):\n    {body}\n    return 0\n",
                       {"X": "double*", "Y": "double*"})
