@@ -17,6 +17,7 @@ exchange values through flat float64 buffers and have no feedthrough.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import inspect
@@ -208,6 +209,11 @@ class BoundaryBlock(Block):
     def loop_io(self) -> LoopIO | None:
         """The compiled form of read/advance, or None to be stepped from Python."""
         return None
+
+    def stepping(self) -> contextlib.AbstractContextManager:
+        """A context the scheduler holds while a run steps (e.g. to switch off a physics
+        engine's profiling); none by default."""
+        return contextlib.nullcontext()
 
     def stop(self, code: int, step: int) -> str:
         """Status ('fell', 'error') for a stop code of ``loop_io``; sets ``stop_reason``."""

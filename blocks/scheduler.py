@@ -17,6 +17,7 @@ from numba (seconds); ``backend`` says which ('c', 'numba', or 'python' without 
 
 from __future__ import annotations
 
+import contextlib
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -245,7 +246,10 @@ class Simulator:
             self._c.set_loops(self._loops)
         status, reason, done = "completed", "", 0
         start = time.perf_counter()
+        held = contextlib.ExitStack()
         try:
+            for block in self.blocks.values():
+                held.enter_context(block.stepping())
             if self.compiled_loop and stop_on_boundary:
                 status, reason, done = self._run_compiled(rec, steps)
             else:   # an overflow is caught by _nonfinite, not warned about per step
@@ -258,6 +262,7 @@ class Simulator:
             status, reason = "error", f"{type(exc).__name__}: {exc}"
             done = self._done
         finally:
+            held.close()
             if after_stepping is not None:
                 after_stepping()
         wall = time.perf_counter() - start

@@ -94,11 +94,12 @@ def _replay(sim: Simulator, controls: np.ndarray) -> float:
     sim.reset(0)
     m, d = plant.model, plant.data
     ctrl, step = d.ctrl, mujoco.mj_step
-    t0 = time.perf_counter()
-    for u in controls:
-        ctrl[:] = u
-        step(m, d)
-    return (time.perf_counter() - t0) / len(controls) * 1e6
+    with plant.stepping():   # MuJoCo set as the closed loop runs it (profiling timers off)
+        t0 = time.perf_counter()
+        for u in controls:
+            ctrl[:] = u
+            step(m, d)
+        return (time.perf_counter() - t0) / len(controls) * 1e6
 
 
 def _rollout(sim: Simulator, controls: np.ndarray) -> float:
@@ -116,10 +117,11 @@ def _rollout(sim: Simulator, controls: np.ndarray) -> float:
     warmstart = d.qacc_warmstart.copy()[None]
     state = np.zeros((1, len(controls), x0.size))
     sensors = np.zeros((1, len(controls), m.nsensordata))
-    t0 = time.perf_counter()
-    mujoco.rollout.rollout(m, d, x0[None], controls[None], initial_warmstart=warmstart,
-                           state=state, sensordata=sensors)
-    return (time.perf_counter() - t0) / len(controls) * 1e6
+    with plant.stepping():
+        t0 = time.perf_counter()
+        mujoco.rollout.rollout(m, d, x0[None], controls[None], initial_warmstart=warmstart,
+                               state=state, sensordata=sensors)
+        return (time.perf_counter() - t0) / len(controls) * 1e6
 
 
 _COMPILE_PROBE = """

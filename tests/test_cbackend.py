@@ -207,3 +207,29 @@ def test_a_library_that_cannot_be_loaded_falls_back_to_numba(monkeypatch):
                           backend="numba").run(0.5).traces
     for key, value in sim.run(0.5).traces.items():
         np.testing.assert_array_equal(value, reference[key], err_msg=key)
+
+
+@pytest.mark.closed_loop
+def test_mujocos_profiling_timers_are_off_while_a_run_steps_and_back_after():
+    """The bindings' mjcb_time makes every mj_step read the clock; a run holds it off and
+    gives it back. The physics is the same: the traces equal a run's with the timers on."""
+    import contextlib
+
+    import mujoco
+
+    from blocks.mujoco import kernels
+
+    hook = ctypes.c_void_p.in_dll(ctypes.CDLL(str(kernels._libmujoco())), "mjcb_time")
+    before = hook.value
+    assert before is not None
+    sim = Simulator(load("graphs/reflex.yaml"), record=["*"])
+    plant = sim.blocks["plant"]
+    step_timer = plant.data.timer[mujoco.mjtTimer.mjTIMER_STEP]
+    fast = sim.run(0.3).traces
+    assert hook.value == before and step_timer.duration == 0.0   # nothing timed
+    sim.reset(0)
+    plant.stepping = contextlib.nullcontext   # the timers kept on
+    timed = sim.run(0.3).traces
+    assert step_timer.duration > 0.0
+    for key, value in fast.items():
+        np.testing.assert_array_equal(timed[key], value, err_msg=key)

@@ -9,8 +9,10 @@ compiled loop can call all three with the same arguments.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import math
+import threading
 from pathlib import Path
 
 import mujoco
@@ -119,10 +121,41 @@ def loop_check(sensordata, src, dst, scale, xmat, body, att, xfrc, push, ctrl, c
                  counters, log)
 
 
+def _libmujoco() -> Path | None:
+    return next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
+
+
+_TIMER_LOCK = threading.Lock()
+_TIMER_STATE = {"users": 0, "saved": None}
+
+
+@contextlib.contextmanager
+def no_profiling_timers():
+    """MuJoCo's profiling timers off while the block is held: the Python bindings set
+    ``mjcb_time``, and every mj_step then reads the clock ~18 times (5-10 % of a step here);
+    nothing in the physics depends on it. Counted across threads, restored by the last."""
+    lib = _libmujoco()
+    if lib is None:  # pragma: no cover - other platforms: the timers stay
+        yield
+        return
+    hook = ctypes.c_void_p.in_dll(ctypes.CDLL(str(lib)), "mjcb_time")
+    with _TIMER_LOCK:
+        if _TIMER_STATE["users"] == 0:
+            _TIMER_STATE["saved"], hook.value = hook.value, None
+        _TIMER_STATE["users"] += 1
+    try:
+        yield
+    finally:
+        with _TIMER_LOCK:
+            _TIMER_STATE["users"] -= 1
+            if _TIMER_STATE["users"] == 0:
+                hook.value = _TIMER_STATE["saved"]
+
+
 def _mj_step_symbol():
     """MuJoCo's own mj_step as a C symbol numba can call (and cache calls to): the library's
     address of mj_step is registered under its name with LLVM."""
-    lib = next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
+    lib = _libmujoco()
     if lib is None:  # pragma: no cover - other platforms: the loop is stepped from Python
         return None
     import llvmlite.binding as llvm

@@ -320,6 +320,9 @@ class MujocoPlant(BoundaryBlock):
                       repeats=self.params.substeps, names=k.LOOP_ARGS, c_source=k.C_SOURCE,
                       external_address=k.MJ_STEP_ADDRESS)
 
+    def stepping(self):
+        return k.no_profiling_timers()
+
     def stop(self, code: int, step: int) -> str:
         d = self.data
         self.status_time = d.time
