@@ -114,3 +114,37 @@ def test_a_second_signal_while_writing_still_leaves_valid_files(tmp_path, warm):
         if proc.poll() is None:
             proc.send_signal(signal.SIGTERM)
     _check(proc, out)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_during_the_c_build_ends_the_run_within_a_second(tmp_path, sig):
+    """The C compiler runs as a child process: a signal while it works kills it and ends
+    the command at once (exit 130), however long the build would have taken. A stand-in
+    compiler that answers --version and then sleeps plays a slow build."""
+    marker = tmp_path / "cc.pid"
+    cc = tmp_path / "slowcc"
+    cc.write_text("#!/bin/sh\n"
+                  'if [ "$1" = "--version" ]; then echo slowcc 1.0; exit 0; fi\n'
+                  f'echo $$ > {marker}\nexec sleep 60\n')
+    cc.chmod(0o755)
+    env = {**os.environ, "MUJOCO_GL": "egl", "BLOCKS_CC": str(cc),
+           "BLOCKS_CACHE": str(tmp_path / "cache")}
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "runner", "run", "graphs/reflex.yaml",
+                             "--duration", "1", "--out", str(out), "--no-report"], cwd=ROOT,
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 90
+    while not marker.exists() or not marker.read_text().strip():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline, "the build never started"
+        time.sleep(0.05)
+    compiler = int(marker.read_text())
+    sent = time.monotonic()
+    proc.send_signal(sig)
+    code = proc.wait(timeout=30)
+    took = time.monotonic() - sent
+    assert code == 130, proc.stderr.read()
+    assert took < 1.0, f"{took:.2f} s from the signal to the exit"
+    assert not Path(f"/proc/{compiler}").exists() or \
+        "zombie" in Path(f"/proc/{compiler}/status").read_text().lower()
+    assert not list((tmp_path / "cache").glob("*.so")), "a half-built library was kept"
