@@ -78,6 +78,7 @@ class Simulator:
         self.structure = structure_key(self.plan)
         self._driver = self._c = None
         self._progress = np.zeros(1, dtype=np.int64)
+        self._requested, self._c_note = backend, ""
         self.set_graph(graph)
         if mode == "compiled" and use_numba and backend != "numba":
             why = "" if cbackend.usable(self._loops) else (
@@ -91,6 +92,7 @@ class Simulator:
                     why = str(exc)
             if why and backend == "c":
                 raise ValueError(f"the C backend cannot run this graph: {why}")
+            self._c_note = why
         self._use_driver = mode == "compiled" and self.backend in ("numba", "c")
 
     @property
@@ -197,7 +199,9 @@ class Simulator:
                 self._c, how, step_s = cbackend.load(self.source, self._loops, NOISE_CHUNK,
                                                      cache_dir())
             except (cbackend.BuildError, OSError) as exc:   # e.g. a cache mounted noexec
-                self.backend, note = "numba" if numba is not None else "python", str(exc)
+                if self._requested == "c":
+                    raise
+                self.backend, self._c_note = "numba" if numba is not None else "python", str(exc)
                 self._use_driver = self.backend == "numba"
             else:
                 self._prepared = True
@@ -205,8 +209,6 @@ class Simulator:
                 self.timing = {"step_cache": how, "step_compile_s": step_s,
                                "loop_cache": how, "loop_compile_s": 0.0}
                 return self.timing
-        else:
-            note = ""
         if self.mode == "compiled":
             how, step_s = warm(self.step_fn, 0, 0.0, self.graph.dt, self.S, self.P, self.W,
                                0, rec, 0, self._Y, self.program.code, *self._buffers)
@@ -220,8 +222,8 @@ class Simulator:
         self._prepared = True
         self.timing = {"step_cache": how, "step_compile_s": step_s,
                        "loop_cache": loop_how if driver_s else "none", "loop_compile_s": driver_s}
-        if note:
-            self.timing["c_backend"] = f"not used: {note}"
+        if self._c_note:
+            self.timing["c_backend"] = f"not used: {self._c_note}"
         return self.timing
 
     def run(self, duration: float, stop_on_boundary: bool = True,

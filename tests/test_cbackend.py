@@ -233,3 +233,24 @@ def test_mujocos_profiling_timers_are_off_while_a_run_steps_and_back_after():
     assert step_timer.duration > 0.0
     for key, value in fast.items():
         np.testing.assert_array_equal(timed[key], value, err_msg=key)
+
+
+@needs_cc
+@pytest.mark.skipif(numba is None, reason="the fallback is numba")
+def test_a_kernel_c_leaves_to_numba_runs_on_numba_and_timing_says_why(tmp_path):
+    """math.gamma is CPython's own code, not libm's: the graph runs on numba, and its
+    timing names the reason; backend='c' refuses it in one line."""
+    plugin = tmp_path / "gamma_blocks.py"
+    plugin.write_text(LOG_BLOCK.replace("logbase", "gammafn").replace("LogBase", "GammaFn")
+                      .replace("math.log(u, 2.0) if u > 0.0 else 0.0", "math.gamma(u)"))
+    load_plugin(str(plugin))
+    graph = tmp_path / "g.yaml"
+    graph.write_text("dt: 1ms\nnodes:\n  u: {type: constant, params: {value: 0.5}}\n"
+                     "  dut: {type: gammafn.block}\nedges:\n  - {from: u.y, to: dut.u}\n")
+    g = load(graph)
+    sim = Simulator(g, record=["dut.y"])
+    assert sim.backend == "numba"
+    assert "math.gamma" in sim.prepare()["c_backend"]
+    assert sim.run(0.003).traces["dut.y"][-1] == pytest.approx(math.gamma(0.5), rel=1e-12)
+    with pytest.raises(ValueError, match="C backend cannot run this graph.*gamma"):
+        Simulator(g, backend="c")
