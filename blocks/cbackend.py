@@ -159,12 +159,18 @@ def _undef(lines: list[str]) -> list[str]:
     return [f"#undef {ln.split()[1].split('(')[0]}" for ln in lines]
 
 
+@cache
+def _translated_step(step_source: str, n_boundary: int) -> str:
+    """The step's C (a Simulator checks it translates, then builds with it: once)."""
+    return translate(step_source, step_params(n_boundary), storage="static inline",
+                     extra=(("Wc", INT), ("RECc", INT)))
+
+
 def generate(step_source: str, loops: list, chunk: int) -> str:
     """The C file: the translated step, each boundary's C loop functions and ``drive``, the
     run loop (read, step, write, the external physics step, check, for ``count`` steps)."""
     n_b = len(loops)
-    parts = [PRELUDE, translate(step_source, step_params(n_b), storage="static inline",
-                                extra=(("Wc", INT), ("RECc", INT)))]
+    parts = [PRELUDE, _translated_step(step_source, n_b)]
     for b, lp in enumerate(loops):
         macros = arg_macros(lp.names, lp.args)
         names = [f"#define IO_{w} io{b}_{w}" for w in ("read", "write", "check")]

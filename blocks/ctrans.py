@@ -322,11 +322,11 @@ class _Function:
             targets = node.targets if isinstance(node, ast.Assign) else [node.target]
             if len(targets) != 1 or node.value is None:
                 raise Untranslatable("chained assignment")
-            return [f"{pad}{self.target(targets[0], node.value)} = "
+            return [f"{pad}{self.target(targets[0])} = "
                     f"{self.store(targets[0], node.value)};"]
         if isinstance(node, ast.AugAssign):
             value = ast.BinOp(node.target, node.op, node.value)
-            return [f"{pad}{self.target(node.target, value)} = {self.store(node.target, value)};"]
+            return [f"{pad}{self.target(node.target)} = {self.store(node.target, value)};"]
         if isinstance(node, ast.If):
             out = [f"{pad}if ({self.expr(node.test)}) {{", *self.body(node.body, depth + 1)]
             if node.orelse:
@@ -356,7 +356,7 @@ class _Function:
             return [f"{pad};"]
         raise Untranslatable(type(node).__name__)
 
-    def target(self, node: ast.expr, value: ast.expr) -> str:
+    def target(self, node: ast.expr) -> str:
         if isinstance(node, ast.Name):
             if node.id not in self.locals:
                 raise Untranslatable(f"assigns to {node.id}")

@@ -254,3 +254,24 @@ def test_a_kernel_c_leaves_to_numba_runs_on_numba_and_timing_says_why(tmp_path):
     assert sim.run(0.003).traces["dut.y"][-1] == pytest.approx(math.gamma(0.5), rel=1e-12)
     with pytest.raises(ValueError, match="C backend cannot run this graph.*gamma"):
         Simulator(g, backend="c")
+
+
+@needs_cc
+@pytest.mark.closed_loop
+@pytest.mark.skipif(numba is None, reason="compared with numba")
+@pytest.mark.parametrize("graph", ["graphs/hybrid/model11.yaml", "graphs/hybrid/adaptive.yaml",
+                                   "graphs/hybrid/commanded_adaptive.yaml",
+                                   "graphs/dmc_quadruped/reflex.yaml"])
+def test_the_other_controllers_run_on_c_with_numbas_traces(graph):
+    """Under 5 % noise and a 20 ms sensor delay, 5 s: every trace equal, bit for bit."""
+    from blocks.runs import RunSpec, prepare
+
+    _res, g = prepare(RunSpec(graph=graph, noise=0.05, sensor_delay="20ms"), None)
+    runs = {}
+    for backend in ("c", "numba"):
+        sim = Simulator(g, record=["*"], backend=backend)
+        sim.reset(2)
+        runs[backend] = sim.run(5.0)
+    assert runs["c"].steps == runs["numba"].steps == 5000
+    for key, value in runs["numba"].traces.items():
+        np.testing.assert_array_equal(runs["c"].traces[key], value, err_msg=key)

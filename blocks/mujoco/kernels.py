@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import math
 import threading
 from pathlib import Path
@@ -125,6 +126,13 @@ def _libmujoco() -> Path | None:
     return next(Path(mujoco.__file__).parent.glob("libmujoco.so*"), None)
 
 
+@functools.cache
+def _timer_hook() -> ctypes.c_void_p | None:
+    """libmujoco's mjcb_time, the global the Python bindings set."""
+    lib = _libmujoco()
+    return None if lib is None else ctypes.c_void_p.in_dll(ctypes.CDLL(str(lib)), "mjcb_time")
+
+
 _TIMER_LOCK = threading.Lock()
 _TIMER_STATE = {"users": 0, "saved": None}
 
@@ -134,11 +142,10 @@ def no_profiling_timers():
     """MuJoCo's profiling timers off while the block is held: the Python bindings set
     ``mjcb_time``, and every mj_step then reads the clock ~18 times (5-10 % of a step here);
     nothing in the physics depends on it. Counted across threads, restored by the last."""
-    lib = _libmujoco()
-    if lib is None:  # pragma: no cover - other platforms: the timers stay
+    hook = _timer_hook()
+    if hook is None:  # pragma: no cover - other platforms: the timers stay
         yield
         return
-    hook = ctypes.c_void_p.in_dll(ctypes.CDLL(str(lib)), "mjcb_time")
     with _TIMER_LOCK:
         if _TIMER_STATE["users"] == 0:
             _TIMER_STATE["saved"], hook.value = hook.value, None
